@@ -1,0 +1,381 @@
+"""Static divergence: the dynamic pressure where the static problem becomes singular.
+
+Collocation backend (default):
+
+1. all roots at once from the generalized eigenvalue problem ``L0 v = Qn L1 v``
+   of the collocated operator, reduced to the rows where the aerodynamic
+   operator ``L1`` is nonzero (a small standard eigenproblem of size
+   ``2 (N+1)``);
+2. each root refined by Newton on the bordered system ``L(Qn) Y = 0, cᵀY = 1``
+   (``casadi.rootfinder``) on two meshes, N and a finer one; the difference is
+   the error estimate that every reported root carries;
+3. exact sensitivities dQn_D/dp through the implicit function theorem.
+
+The exact backend (transfer matrix) scans a well-scaled characteristic
+determinant and refines with Brent's method.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..errors import NumericalError
+from ..model import Problem
+from ..numerics.bordered import bordered_newton
+from ..numerics.collocation import Collocation, _assemble, barycentric_matrix, chebyshev, collocation
+from ..numerics import transfer
+from ..physics.equations import Structure, design_parameters, section_stiffness, structure_of
+
+__all__ = ["DivergenceRoot", "DivergenceResult", "divergence", "divergence_sensitivities",
+           "fine_nodes", "dynamic_pressure_from_Qn", "Qn_from_dynamic_pressure"]
+
+
+def fine_nodes(N: int) -> int:
+    """Degree of the second mesh used for the error estimate."""
+    return N + max(8, N // 2)
+
+
+@dataclass(frozen=True)
+class DivergenceRoot:
+    """One divergence root.
+
+    Attributes
+    ----------
+    Qn : float
+        Normalized dynamic pressure qn c l³/EI at divergence [-] (Table A.2 for plates).
+    error_estimate : float
+        Estimated absolute error of Qn [-]: |Qn(N) - Qn(N_fine)| for collocation,
+        the Brent bracket for the exact backend.
+    residual : float
+        Max-norm of the Newton residual at the solution (collocation) [-].
+    normal_dynamic_pressure_Pa : float or None
+        qn = ½ρV²cos²Λ at divergence [Pa] (dimensional wings).
+    dynamic_pressure_Pa : float or None
+        Free-stream q = qn / cos²Λ [Pa].
+    speed_m_s : float or None
+        V = sqrt(2 q / ρ) at the flow's density [m/s].
+    mode : dict or None
+        Mode shape at the output stations: eta, h_over_c, theta (normalized to
+        max |θ| or |h/c| = 1).
+    """
+
+    Qn: float
+    error_estimate: float
+    residual: float = 0.0
+    normal_dynamic_pressure_Pa: float | None = None
+    dynamic_pressure_Pa: float | None = None
+    speed_m_s: float | None = None
+    mode: dict | None = None
+
+
+@dataclass(frozen=True)
+class DivergenceResult:
+    """Divergence roots of a problem (lowest positive first)."""
+
+    roots: tuple[DivergenceRoot, ...]
+    Qn_max: float
+    backend: str
+    nodes: int
+    message: str = ""
+    complex_roots: tuple[complex, ...] = field(default_factory=tuple)
+
+    @property
+    def Qn(self) -> tuple[float, ...]:
+        return tuple(r.Qn for r in self.roots)
+
+    @property
+    def found(self) -> bool:
+        return bool(self.roots)
+
+
+def dynamic_pressure_from_Qn(problem: Problem, Qn: float) -> tuple[float, float]:
+    """(qn, q∞) [Pa] from Qn = qn c l³ / EI; q∞ = qn / cos²Λ (Table A.1)."""
+    st = structure_of(problem)
+    p = design_parameters(problem)
+    EI = float(section_stiffness(st, p).EI)
+    w = problem.wing
+    qn = Qn * EI / (w.chord * w.semi_span**3)
+    return qn, qn / math.cos(w.sweep) ** 2
+
+
+def Qn_from_dynamic_pressure(problem: Problem, q_inf: float) -> float:
+    """Qn = qn c l³ / EI with qn = q∞ cos²Λ."""
+    st = structure_of(problem)
+    p = design_parameters(problem)
+    EI = float(section_stiffness(st, p).EI)
+    w = problem.wing
+    return q_inf * math.cos(w.sweep) ** 2 * w.chord * w.semi_span**3 / EI
+
+
+def _eigen_roots(coll: Collocation, k: np.ndarray, Qn_max: float):
+    """All finite eigenvalues Qn of ``L0 v = Qn L1 v`` (reduced), with eigenvectors."""
+    L0, L1, _ = coll.operators(k)
+    rows = np.flatnonzero(np.any(L1 != 0.0, axis=1))
+    C = L1[rows, :]
+    lu = _lu(L0)
+    from scipy.linalg import lu_solve
+
+    P = np.zeros((L0.shape[0], len(rows)))
+    P[rows, np.arange(len(rows))] = 1.0
+    Z = lu_solve(lu, P)                      # L0^-1 P
+    K = C @ Z
+    mu, W = np.linalg.eig(K)
+    out = []
+    scale = np.max(np.abs(mu)) if mu.size else 0.0
+    for j in range(len(mu)):
+        if abs(mu[j]) <= 1e-13 * max(scale, 1e-300):
+            continue
+        q = 1.0 / mu[j]
+        v = Z @ W[:, j]
+        out.append((q, v))
+    return out
+
+
+def _lu(A):
+    from scipy.linalg import lu_factor
+
+    return lu_factor(A)
+
+
+def _newton(coll: Collocation, k: np.ndarray, Y0: np.ndarray, Q0: float):
+    """Bordered Newton from (Y0, Q0). Returns (Qn, Y, residual)."""
+    Y0 = np.real(Y0)
+    Y0 = Y0 / np.max(np.abs(Y0))
+    c = Y0 / np.dot(Y0, Y0)
+    x0 = np.concatenate([Y0, [float(np.real(Q0))]])
+    try:
+        x = np.array(coll.divergence_solver(x0, np.concatenate([k, c]))).ravel()
+    except RuntimeError as exc:
+        raise NumericalError("divergence: Newton on the bordered system did not converge",
+                             {"initial_Qn": float(np.real(Q0)), "nodes": coll.N,
+                              "casadi": str(exc).splitlines()[-1][:200]}) from None
+    res = np.array(coll.residual_fn(x[:-1], x[-1], k)).ravel()
+    return float(x[-1]), x[:-1], float(np.max(np.abs(res)))
+
+
+def _interp_Y(eta_from: np.ndarray, eta_to: np.ndarray, n: int, Y: np.ndarray) -> np.ndarray:
+    """Interpolate a stacked (column-major) collocation vector to other nodes."""
+    B = barycentric_matrix(eta_from, eta_to)
+    Ym = Y.reshape(len(eta_from), n, order="F")
+    return (B @ Ym).reshape(-1, order="F")
+
+
+def _assemble_for(coll: Collocation, k: np.ndarray, N: int):
+    """Numeric operators (L0, L1, F) of the same equations on a mesh of degree N."""
+    A0, A1, g1, _ = (np.array(v) for v in coll.matrices_fn(k))
+    _, D = chebyshev(N)
+    return _assemble(coll.structure, N, D, A0, A1, g1)
+
+
+def _dimensional(problem: Problem, Qn: float) -> dict:
+    if not problem.wing.dimensional:
+        return {}
+    qn, qinf = dynamic_pressure_from_Qn(problem, Qn)
+    out = {"normal_dynamic_pressure_Pa": qn, "dynamic_pressure_Pa": qinf}
+    rho = problem.flow.density
+    if rho is not None:
+        out["speed_m_s"] = math.sqrt(2.0 * qinf / rho)
+    return out
+
+
+def _mode(eta: np.ndarray, k: np.ndarray, n: int, Y: np.ndarray, eta_out: np.ndarray) -> dict:
+    B = barycentric_matrix(eta, eta_out)
+    Ym = B @ Y.reshape(len(eta), n, order="F")
+    c_over_l = float(k[5])
+    h_over_c = Ym[:, 0] / c_over_l
+    theta = Ym[:, 4]
+    s = max(np.max(np.abs(theta)), np.max(np.abs(h_over_c)))
+    i = int(np.argmax(np.abs(theta))) if np.max(np.abs(theta)) >= np.max(np.abs(h_over_c)) \
+        else int(np.argmax(np.abs(h_over_c)))
+    sign = np.sign(theta[i] if np.max(np.abs(theta)) >= np.max(np.abs(h_over_c)) else h_over_c[i])
+    return {"eta": eta_out, "h_over_c": h_over_c * sign / s, "theta": theta * sign / s}
+
+
+def divergence(problem: Problem, *, backend: str | None = None, roots: int | None = None,
+               Qn_max: float | None = None) -> DivergenceResult:
+    """Lowest positive divergence roots of ``problem``.
+
+    Parameters
+    ----------
+    problem : Problem
+    backend : {"collocation", "exact"}, optional
+        Default: ``problem.analysis.backend``.
+    roots : int, optional
+        Number of roots; default ``problem.analysis.roots``.
+    Qn_max : float, optional
+        Search limit [-]; default ``problem.analysis.Qn_max``.
+
+    Returns
+    -------
+    DivergenceResult
+        With no roots (and a message) when there is no real positive root
+        below ``Qn_max`` — e.g. swept-back wings past the divergence fold.
+
+    Raises
+    ------
+    NumericalError
+        When Newton fails or the two meshes disagree (no silent wrong number).
+    """
+    an = problem.analysis
+    backend = backend or an.backend
+    roots = roots or an.roots
+    Qn_max = Qn_max or an.Qn_max
+    st = structure_of(problem)
+    N = an.nodes
+    coll = collocation(st, N)
+    p = np.array(list(design_parameters(problem).values()))
+    k = np.array(coll.coeff_fn(p)).ravel()
+    eta_out = np.linspace(0.0, 1.0, an.output_points)
+
+    if backend == "exact":
+        A0, A1, _, _ = (np.array(v) for v in coll.matrices_fn(k))
+        found = transfer.divergence_roots(st, A0, A1, Qn_max, roots)
+        out = tuple(DivergenceRoot(Qn=q, error_estimate=err, **_dimensional(problem, q))
+                    for q, err in found)
+        msg = "" if out else f"no divergence below Qn_max = {Qn_max:g}"
+        return DivergenceResult(out, Qn_max, "exact", N, msg)
+
+    eig = _eigen_roots(coll, k, Qn_max)
+    real_pos = sorted([(q.real, v) for q, v in eig
+                       if abs(q.imag) <= 1e-7 * abs(q) and 0.0 < q.real <= Qn_max],
+                      key=lambda t: t[0])
+    cplx = tuple(sorted((q for q, _ in eig if abs(q.imag) > 1e-7 * abs(q) and abs(q) <= Qn_max),
+                        key=abs))
+    Nf = fine_nodes(N)
+    eta_f, _ = chebyshev(Nf)
+    L0f, L1f, _ = _assemble_for(coll, k, Nf)
+    out = []
+    for q0, v in real_pos[:roots]:
+        Qc, Yc, res = _newton(coll, k, v, q0)
+        Yi = _interp_Y(coll.eta, eta_f, coll.n, Yc)
+        Qf, _, step = bordered_newton(L0f, L1f, Yi, Qc, Yi / np.dot(Yi, Yi))
+        err = max(abs(Qf - Qc), step, 2.2e-16 * abs(Qf))
+        if err > 1e-6 * abs(Qf):
+            raise NumericalError(
+                "divergence: the root is not converged in the mesh (two meshes disagree)",
+                {"Qn_coarse": Qc, "Qn_fine": Qf, "nodes": (N, Nf),
+                 "hint": "increase analysis.nodes"})
+        out.append(DivergenceRoot(Qn=Qc, error_estimate=err, residual=res,
+                                  mode=_mode(coll.eta, k, coll.n, Yc, eta_out),
+                                  **_dimensional(problem, Qc)))
+    msg = ""
+    if not out:
+        msg = f"no divergence below Qn_max = {Qn_max:g}"
+        if cplx:
+            msg += f" (lowest complex root pair |Qn| = {abs(cplx[0]):.4g}: no real divergence)"
+    elif len(out) < roots:
+        msg = f"only {len(out)} root(s) below Qn_max = {Qn_max:g}"
+    return DivergenceResult(tuple(out), Qn_max, "collocation", N, msg, cplx)
+
+
+@lru_cache(maxsize=32)
+def _sensitivity_fn(structure: Structure, N: int) -> ca.Function:
+    coll = collocation(structure, N)
+    p = ca.MX.sym("p", len(structure.parameter_names))
+    x0 = ca.MX.sym("x0", coll.size + 1)
+    c = ca.MX.sym("c", coll.size)
+    k = coll.coeff_fn(p)
+    x = coll.divergence_solver(x0, ca.vertcat(k, c))
+    Q = x[-1]
+    return ca.Function("dQn_dp", [p, x0, c], [Q, ca.jacobian(Q, p)], ["p", "x0", "c"],
+                       ["Qn", "dQn_dp"])
+
+
+def divergence_sensitivities(problem: Problem, root: int = 0) -> dict:
+    """Exact sensitivities of a divergence root to every design parameter.
+
+    The derivative of the bordered Newton solution comes from the implicit
+    function theorem inside ``casadi.rootfinder`` (exact, not finite
+    differences).
+
+    Returns
+    -------
+    dict
+        ``{"Qn": float, "dQn_dp": {name: float}, "ddynamic_pressure_dp": {name: float}}``
+        (the latter [Pa per unit of the parameter], dimensional wings only).
+        Parameter names and units: :attr:`Structure.parameter_names` (SI, rad).
+    """
+    res = divergence(problem, backend="collocation", roots=root + 1)
+    if len(res.roots) <= root:
+        raise NumericalError(f"divergence root {root} not found below Qn_max",
+                             {"Qn_max": res.Qn_max})
+    st = structure_of(problem)
+    N = problem.analysis.nodes
+    coll = collocation(st, N)
+    params = design_parameters(problem)
+    p = np.array(list(params.values()))
+    k = np.array(coll.coeff_fn(p)).ravel()
+    # re-seed from the eigen solution on the fine mesh for a warm start
+    eig = _eigen_roots(coll, k, res.Qn_max)
+    q0 = res.roots[root].Qn
+    qv = min(eig, key=lambda t: abs(t[0] - q0))
+    Y0 = np.real(qv[1])
+    Y0 = Y0 / np.max(np.abs(Y0))
+    c = Y0 / np.dot(Y0, Y0)
+    Q, J = _sensitivity_fn(st, N)(p, np.concatenate([Y0, [q0]]), c)
+    grad = dict(zip(params, np.array(J).ravel().tolist()))
+    out = {"Qn": float(Q), "dQn_dp": grad}
+    if problem.wing.dimensional:
+        # q∞ = Qn EI / (c l³ cos²Λ):  d q∞ = q∞ (dQn/Qn + dEI/EI - dc/c - 3 dl/l + 2 tanΛ dΛ)
+        ps = ca.SX.sym("p", len(params))
+        pd = {nm: ps[i] for i, nm in enumerate(params)}
+        EI = section_stiffness(st, pd).EI
+        Qs = ca.SX.sym("Q")
+        qinf = Qs * EI / (pd["chord"] * pd["semi_span"] ** 3 * ca.cos(pd["sweep"]) ** 2)
+        f = ca.Function("q", [ps, Qs], [qinf, ca.jacobian(qinf, ps), ca.jacobian(qinf, Qs)])
+        qv_, dq_dp, dq_dQ = (np.array(v) for v in f(p, float(Q)))
+        total = dq_dp.ravel() + dq_dQ.item() * np.array(J).ravel()
+        out["dynamic_pressure_Pa"] = float(qv_)
+        out["ddynamic_pressure_dp"] = dict(zip(params, total.tolist()))
+    return out
+
+
+def matched_divergence(problem: Problem) -> dict | None:
+    """Divergence at the Mach number consistent with the divergence speed.
+
+    With a compressible lift slope the divergence pressure depends on Mach,
+    and Mach on speed; at a given density and speed of sound the physically
+    consistent point is where ``V_D(M) = M a``.  Solved by Brent's method on
+    ``M`` over the subsonic range of normal Mach.
+
+    Returns
+    -------
+    dict or None
+        ``{"mach", "speed_m_s", "dynamic_pressure_Pa", "Qn"}``, or None when not
+        applicable (incompressible, nondimensional wing, or no density / speed of
+        sound) or when no subsonic matched point exists (then ``{"message"}``).
+    """
+    f = problem.flow
+    if not (problem.aero.compressible and problem.wing.dimensional and f.density is not None
+            and f.speed_of_sound is not None):
+        return None
+    from scipy.optimize import brentq
+
+    a_sound = f.speed_of_sound
+    cos_l = math.cos(problem.wing.sweep)
+
+    def speed(m: float) -> float:
+        pr = problem.with_changes(**{"flow.mach": m})
+        res = divergence(pr, roots=1)
+        if not res.found:
+            return math.inf
+        return res.roots[0].speed_m_s
+
+    m_hi = 0.999 / cos_l
+    g_lo = speed(0.0)
+    g_hi = speed(m_hi) - m_hi * a_sound
+    if not math.isfinite(g_lo):
+        return {"message": "no divergence at M = 0"}
+    if g_hi > 0.0:
+        return {"message": f"divergence speed exceeds M a up to normal Mach 0.999 "
+                           f"(V_D = {g_hi + m_hi * a_sound:.6g} m/s): no subsonic matched point"}
+    m = brentq(lambda m: speed(m) - m * a_sound, 0.0, m_hi, xtol=1e-12, rtol=1e-12)
+    res = divergence(problem.with_changes(**{"flow.mach": m}), roots=1)
+    r = res.roots[0]
+    return {"mach": m, "speed_m_s": r.speed_m_s, "dynamic_pressure_Pa": r.dynamic_pressure_Pa,
+            "Qn": r.Qn, "error_estimate": r.error_estimate}

@@ -1,0 +1,149 @@
+"""Static aeroelastic response: deformation, effective angle of attack and loads.
+
+Solves ``L(Qn) Y = Qn F`` (collocation, :mod:`aeroshear.numerics.collocation`)
+or the exact transfer-matrix problem, at the flight condition's normalized
+dynamic pressure, and returns h(η), θ(η), α_eff(η) (eq 2.69), bending moment,
+shear force and torque along the span.  The error estimate is the largest
+difference of α_eff between mesh N and a finer mesh.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..model import Problem
+from ..numerics import transfer
+from ..numerics.collocation import _assemble, barycentric_matrix, chebyshev, collocation
+from ..physics.equations import design_parameters, section_stiffness, structure_of
+from .divergence import Qn_from_dynamic_pressure, dynamic_pressure_from_Qn, fine_nodes
+
+__all__ = ["StaticResult", "static_response", "flight_Qn"]
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    """Static aeroelastic response along the span (arrays over ``eta``).
+
+    Attributes
+    ----------
+    Qn : float
+        Normalized dynamic pressure of the condition [-].
+    eta : ndarray
+        y/l, root (0) to tip (1) [-].
+    h_over_c : ndarray
+        Plunge of the elastic axis over chord, positive up [-].
+    theta : ndarray
+        Twist, nose up [rad].
+    alpha_eff : ndarray
+        Effective angle of attack α0 + θ - tanΛ h' [rad] (eq 2.69).
+    bending_moment, shear_force, torque : ndarray
+        M [N m], Q [N], T [N m] for dimensional wings; for the nondimensional
+        wing (c = 1, E = 1) the same numbers are M/(E c³), Q/(E c²), T/(E c³).
+    error_estimate : float
+        max |α_eff(N) - α_eff(N_fine)| [rad] (collocation) or 0 (exact).
+    lift_slope : float
+        Section lift-curve slope used [1/rad].
+    dynamic_pressure_Pa : float or None
+        Free-stream dynamic pressure [Pa] (dimensional wings).
+    warnings : tuple of str
+    """
+
+    Qn: float
+    eta: np.ndarray
+    h_over_c: np.ndarray
+    theta: np.ndarray
+    alpha_eff: np.ndarray
+    bending_moment: np.ndarray
+    shear_force: np.ndarray
+    torque: np.ndarray
+    error_estimate: float
+    lift_slope: float
+    dynamic_pressure_Pa: float | None = None
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def tip_alpha_eff(self) -> float:
+        return float(self.alpha_eff[-1])
+
+
+def flight_Qn(problem: Problem) -> float:
+    """Normalized dynamic pressure of the flight condition.
+
+    ``flow.Qn`` if given, else ``Qn = qn c l³/EI`` with ``qn = ½ρV²cos²Λ``.
+
+    Raises
+    ------
+    InputError
+        When neither Qn nor (dimensional wing, airspeed, density) is available.
+    """
+    f = problem.flow
+    if f.Qn is not None:
+        return float(f.Qn)
+    if not problem.wing.dimensional:
+        raise InputError("a static response of a nondimensional wing needs flow.Qn",
+                         key="flow.Qn", allowed="Qn >= 0")
+    if f.airspeed is None or f.density is None:
+        raise InputError("a static response needs flow.Qn, or an airspeed and a density "
+                         "(or altitude)", key="flow.airspeed")
+    return Qn_from_dynamic_pressure(problem, 0.5 * f.density * f.airspeed**2)
+
+
+def static_response(problem: Problem, *, Qn: float | None = None,
+                    backend: str | None = None) -> StaticResult:
+    """Static response of ``problem`` at its flight condition (or at ``Qn``).
+
+    Parameters
+    ----------
+    problem : Problem
+    Qn : float, optional
+        Override the flight condition's normalized dynamic pressure [-].
+    backend : {"collocation", "exact"}, optional
+    """
+    backend = backend or problem.analysis.backend
+    Q = flight_Qn(problem) if Qn is None else float(Qn)
+    st = structure_of(problem)
+    N = problem.analysis.nodes
+    coll = collocation(st, N)
+    p = np.array(list(design_parameters(problem).values()))
+    k = np.array(coll.coeff_fn(p)).ravel()
+    A0, A1, g1, r = (np.array(v) for v in coll.matrices_fn(k))
+    eta = np.linspace(0.0, 1.0, problem.analysis.output_points)
+    if backend == "exact":
+        Y = transfer.static_response(st, A0 + Q * A1, Q * g1, eta)
+        err = 0.0
+    else:
+        Yn = np.array(coll.static_fn(Q, k)).reshape(N + 1, st.n_states, order="F")
+        Y = barycentric_matrix(coll.eta, eta) @ Yn
+        Nf = fine_nodes(N)
+        eta_f, D_f = chebyshev(Nf)
+        L0, L1, F = _assemble(st, Nf, D_f, A0, A1, g1)
+        Yf = np.linalg.solve(L0 - Q * L1, Q * F).reshape(Nf + 1, st.n_states, order="F")
+        Yf = barycentric_matrix(eta_f, eta) @ Yf
+        err = float(np.max(np.abs((Y - Yf) @ r.ravel())))
+    alpha0 = problem.flow.angle_of_attack
+    kd = dict(zip(("sigma", "phi", "kappa2", "gamma", "eps", "c_over_l", "a"), k))
+    c_over_l = kd["c_over_l"]
+    sec = section_stiffness(st, design_parameters(problem))
+    EI, GJ, l = float(sec.EI), float(sec.GJ), problem.wing.semi_span
+    tau = Y[:, 7] if st.warping else Y[:, 5]
+    warnings = []
+    if not np.all(np.isfinite(Y)):
+        from ..errors import NumericalError
+
+        raise NumericalError("static response: the linear solve produced non-finite values",
+                             {"Qn": Q})
+    qinf = dynamic_pressure_from_Qn(problem, Q)[1] if problem.wing.dimensional else None
+    return StaticResult(
+        Qn=Q, eta=eta, h_over_c=Y[:, 0] / c_over_l, theta=Y[:, 4],
+        alpha_eff=alpha0 + Y @ r.ravel(),
+        bending_moment=Y[:, 2] * EI / l, shear_force=Y[:, 3] * EI / l**2, torque=tau * GJ / l,
+        error_estimate=err, lift_slope=float(kd["a"]), dynamic_pressure_Pa=qinf,
+        warnings=tuple(warnings))
+
+
+def degrees(x):
+    return np.asarray(x) * 180.0 / math.pi

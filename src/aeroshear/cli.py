@@ -1,0 +1,162 @@
+"""Command line: parse, run, print, exit.  No physics here.
+
+Exit codes: 0 success; 2 invalid input (file, key, value, what is allowed);
+3 numerical failure (with diagnostics); 4 internal error (a bug: please report).
+No traceback is ever printed unless ``AEROSHEAR_DEBUG=1``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from .errors import InputError, NumericalError
+
+EXIT_OK, EXIT_INPUT, EXIT_NUMERICAL, EXIT_INTERNAL = 0, 2, 3, 4
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="aeroshear",
+                                description="Aeroelastic analysis of shear-deformable swept "
+                                            "composite wings.")
+    p.add_argument("--version", action="store_true", help="print the version and exit")
+    sub = p.add_subparsers(dest="command")
+    r = sub.add_parser("run", help="run the analyses of a problem file")
+    r.add_argument("file", help="problem file (TOML)")
+    r.add_argument("--json", metavar="OUT.json", help="write the results as JSON")
+    r.add_argument("--plots", metavar="DIR", help="write PNG plots into DIR")
+    f = sub.add_parser("figures", help="reproduce the report's figures 3.1-3.6 into results/")
+    f.add_argument("--out", default="results", help="output directory (default: results)")
+    f.add_argument("--problems", default="problems", help="problem-file directory")
+    return p
+
+
+def _fmt(x, unit: str = "", digits: int = 10) -> str:
+    if x is None:
+        return "-"
+    return f"{x:.{digits}g}{(' ' + unit) if unit else ''}"
+
+
+def summary(out: dict) -> str:
+    """Readable summary of a results dict."""
+    lines = [f"aeroshear {out['aeroshear_version']} — {out['problem']}"]
+    inp = out["inputs"]
+    s = inp["structure"]
+    geo = (f"  wing: {inp['form']}, AR = {inp['aspect_ratio']:.4g}, sweep = "
+           f"{inp['sweep_deg']:.4g} deg, e/c = {inp['elastic_offset']:.4g}")
+    lines.append(geo)
+    if s["model"] == "plate":
+        lines.append(f"  structure: plate, E/G' = {s['E_over_G']:g}, nu = {s['poisson']:g}, "
+                     f"t/c = {s['thickness_ratio']:g}")
+    else:
+        lines.append(f"  structure: beam, EI = {s['EI_Nm2']:.6g} N m^2, GJ = {s['GJ_Nm2']:.6g} N m^2")
+    fl = inp["flow"]
+    lines.append(f"  aero: lift slope a = {inp['lift_slope_per_rad']:.6g} /rad, "
+                 f"Mach = {_fmt(fl['mach'], digits=4)}")
+    res = out["results"]
+    if "divergence" in res:
+        d = res["divergence"]
+        lines.append("divergence:")
+        if d["status"] == "none":
+            lines.append(f"  {d['message']}")
+        for i, r in enumerate(d["roots"]):
+            txt = f"  root {i + 1}: Qn = {r['Qn']:.12g}  (error estimate {r['error_estimate']:.1e})"
+            if "dynamic_pressure_Pa" in r:
+                txt += f", q = {r['dynamic_pressure_Pa']:.6g} Pa"
+            if "speed_m_s" in r:
+                txt += f", V = {r['speed_m_s']:.6g} m/s ({r['speed_m_s'] / 0.514444:.5g} knot)"
+            lines.append(txt)
+        if d["status"] == "found" and d["message"]:
+            lines.append(f"  note: {d['message']}")
+        m = d.get("matched")
+        if m and "mach" in m:
+            lines.append(f"  matched point (V_D = M a): M = {m['mach']:.6g}, "
+                         f"V = {m['speed_m_s']:.6g} m/s, Qn = {m['Qn']:.8g}")
+        elif m:
+            lines.append(f"  matched point: {m['message']}")
+    if "static" in res:
+        st = res["static"]
+        lines.append(f"static response at Qn = {st['Qn']:.8g}:")
+        lines.append(f"  tip: h/c = {st['h_over_c'][-1]:.6g}, theta = {st['theta_deg'][-1]:.6g} deg, "
+                     f"alpha_eff = {st['alpha_eff_deg'][-1]:.6g} deg "
+                     f"(error estimate {st['error_estimate_alpha_eff_deg']:.1e} deg)")
+        if "bending_moment_Nm" in st:
+            lines.append(f"  root: bending moment = {st['bending_moment_Nm'][0]:.6g} N m, "
+                         f"torque = {st['torque_Nm'][0]:.6g} N m")
+        for w in st["warnings"]:
+            lines.append(f"  warning: {w}")
+    return "\n".join(lines)
+
+
+def _run(args) -> int:
+    from .problem import load_problem
+    from .runner import run_problem
+
+    problem = load_problem(args.file)
+    try:
+        out = run_problem(problem)
+    except InputError as exc:  # a validity error found by the physics: name the file
+        if exc.file is None:
+            exc.file = problem.source or args.file
+            exc.args = (exc.format(),)
+        raise
+    print(summary(out))
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(out, indent=1, allow_nan=False))
+        print(f"results written to {args.json}")
+    if args.plots:
+        from .report.plots import plot_results
+
+        files = plot_results(out, args.plots)
+        print(f"plots written: {', '.join(str(f) for f in files)}")
+    return EXIT_OK
+
+
+def _figures(args) -> int:
+    from .report.paper import reproduce_all
+
+    for path in reproduce_all(args.problems, args.out):
+        print(path)
+    return EXIT_OK
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``aeroshear`` console script and ``python -m aeroshear``."""
+    args = _parser().parse_args(argv)
+    if args.version:
+        from . import __version__
+
+        print(__version__)
+        return EXIT_OK
+    if args.command is None:
+        _parser().print_help()
+        return EXIT_INPUT
+    try:
+        if args.command == "run":
+            return _run(args)
+        return _figures(args)
+    except InputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except NumericalError as exc:
+        print(f"numerical failure: {exc}", file=sys.stderr)
+        return EXIT_NUMERICAL
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # noqa: BLE001 - the edge: never a traceback for users
+        if os.environ.get("AEROSHEAR_DEBUG"):
+            raise
+        print(f"internal error ({type(exc).__name__}: {exc}); please report it with the "
+              "problem file (set AEROSHEAR_DEBUG=1 for a traceback)", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
+
+

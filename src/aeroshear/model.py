@@ -1,0 +1,247 @@
+"""Typed, immutable model of an aeroelastic problem.
+
+This is the contract between the problem-file layer (:mod:`aeroshear.problem`)
+and everything downstream (physics, numerics, analyses).  Every number is SI
+(or nondimensional where the report's nondimensional wing is used); angles are
+in radians.  Nothing here imports CasADi.
+
+Two wing descriptions map onto the same :class:`Wing`:
+
+* the report's nondimensional plate wing (Table A.2): chord ``c = 1``,
+  Young's modulus ``E = 1``, semi-span ``l = AR1 = AR/2``; then the report's
+  normalized dynamic pressure ``Qn = 12 qn AR1^3 (1 - nu^2) / (E tbar^3)``
+  equals the general ``Qn = qn c l^3 / EI`` used throughout the code;
+* a dimensional wing (SI after unit conversion), either a homogeneous plate
+  (eqs 2.42-2.47) or a beam with given stiffnesses.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+__all__ = [
+    "Plate",
+    "Beam",
+    "Wing",
+    "Aero",
+    "Flow",
+    "Analysis",
+    "Problem",
+    "ANALYSES",
+]
+
+#: Analyses that ``[analysis] run`` may list.
+ANALYSES = ("divergence", "static")
+
+
+@dataclass(frozen=True)
+class Plate:
+    """Single-layer plate section, report eqs (2.42)-(2.47).
+
+    Attributes
+    ----------
+    youngs_modulus : float
+        E [Pa] (1.0 for the nondimensional wing).
+    E_over_G : float
+        E/G' [-], transverse-shear flexibility; 0 is Kirchhoff (rigid in
+        transverse shear) and is handled exactly.
+    poisson : float
+        Poisson's ratio nu [-].
+    thickness_ratio : float
+        t/c [-].
+    """
+
+    youngs_modulus: float
+    E_over_G: float
+    poisson: float
+    thickness_ratio: float
+
+
+@dataclass(frozen=True)
+class Beam:
+    """Beam section with stiffnesses given directly (reference axis = elastic axis).
+
+    Attributes
+    ----------
+    EI : float
+        Bending stiffness D̄22 [N m^2].
+    GJ : float
+        Saint-Venant torsional stiffness 4 D̄66 [N m^2].
+    GA : float or None
+        Transverse shear stiffness Ā55 [N]; ``None`` = rigid in shear (exact).
+    GA_torsion : float or None
+        Chordwise shear stiffness ā55 [N m^2] of the rotation ψ̃; ``None`` = rigid.
+    EGamma : float or None
+        Warping-like stiffness d̄22 [N m^4]; ``None`` = no warping (six-state
+        system, exact).
+    """
+
+    EI: float
+    GJ: float
+    GA: float | None = None
+    GA_torsion: float | None = None
+    EGamma: float | None = None
+
+
+@dataclass(frozen=True)
+class Wing:
+    """Straight-tapered (constant-section) swept wing, one semi-span.
+
+    Attributes
+    ----------
+    semi_span : float
+        l [m] measured along the reference (elastic) axis; AR1 = l/c for the
+        nondimensional wing.
+    chord : float
+        c [m], normal to the reference axis.
+    sweep : float
+        Λ [rad], positive swept back.
+    elastic_offset : float
+        ē = e/c [-], distance of the aerodynamic centre *ahead of* the elastic
+        axis divided by the chord.
+    section : Plate or Beam
+        The structural model.
+    dimensional : bool
+        False for the report's nondimensional wing (c = 1, E = 1): dynamic
+        pressures and speeds are then not reported.
+    """
+
+    semi_span: float
+    chord: float
+    sweep: float
+    elastic_offset: float
+    section: Plate | Beam
+    dimensional: bool = True
+
+    @property
+    def aspect_ratio(self) -> float:
+        """Full-span aspect ratio AR = b/c = 2 l / c [-]."""
+        return 2.0 * self.semi_span / self.chord
+
+    @property
+    def semi_aspect_ratio(self) -> float:
+        """AR1 = AR/2 = l/c [-]."""
+        return self.semi_span / self.chord
+
+
+@dataclass(frozen=True)
+class Aero:
+    """Steady strip aerodynamics, report eqs (2.56)-(2.57) and Table A.1.
+
+    Attributes
+    ----------
+    lift_slope : "paper" or float
+        "paper": the report's incompressible a0 = 2π / (1 + 4 cosΛ / AR);
+        a number: a user lift slope [1/rad] (e.g. 2π).
+    compressible : bool
+        Apply the compressible slope of Table A.1 at the flow's Mach number
+        (subsonic normal Mach) or Ackeret's 4/sqrt(Mn^2 - 1) (supersonic).
+    cm_ac : float
+        Section pitching-moment coefficient about the aerodynamic centre [-].
+    """
+
+    lift_slope: Literal["paper"] | float = "paper"
+    compressible: bool = False
+    cm_ac: float = 0.0
+
+
+@dataclass(frozen=True)
+class Flow:
+    """Flight condition.
+
+    Attributes
+    ----------
+    mach : float or None
+        Free-stream Mach number [-]; derived from airspeed and the speed of
+        sound when not given but both are known.
+    airspeed : float or None
+        Free-stream speed V [m/s].
+    density : float or None
+        Air density ρ [kg/m^3] (given, or from the ISA at ``altitude``).
+    altitude : float or None
+        Geopotential altitude [m] (ISA), when given.
+    temperature : float or None
+        Static temperature [K] (given, or from the ISA).
+    speed_of_sound : float or None
+        a [m/s] = sqrt(1.4 R T) when a temperature is known.
+    angle_of_attack : float
+        Rigid root angle of attack α0 [rad].
+    Qn : float or None
+        Normalized dynamic pressure qn c l^3 / EI [-] (Table A.2) for a static
+        response of a nondimensional wing; overrides the airspeed.
+    """
+
+    mach: float | None = None
+    airspeed: float | None = None
+    density: float | None = None
+    altitude: float | None = None
+    temperature: float | None = None
+    speed_of_sound: float | None = None
+    angle_of_attack: float = 0.0
+    Qn: float | None = None
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """What to compute and how.
+
+    Attributes
+    ----------
+    run : tuple of str
+        Subset of :data:`ANALYSES`, in order.
+    roots : int
+        Number of divergence roots (lowest positive first) to report.
+    Qn_max : float
+        Search limit for divergence [-]; "no divergence below Qn_max" above it.
+    nodes : int
+        Chebyshev collocation nodes per state (the error estimate uses a second,
+        finer mesh).
+    backend : "collocation" or "exact"
+        Numerical backend (exact = transfer matrix / matrix exponential).
+    output_points : int
+        Number of equally spaced span stations in static-response output.
+    """
+
+    run: tuple[str, ...] = ("divergence",)
+    roots: int = 1
+    Qn_max: float = 1.0e4
+    nodes: int = 24
+    backend: Literal["collocation", "exact"] = "collocation"
+    output_points: int = 51
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A whole problem: what the problem file said, validated and in SI."""
+
+    wing: Wing
+    aero: Aero = field(default_factory=Aero)
+    flow: Flow = field(default_factory=Flow)
+    analysis: Analysis = field(default_factory=Analysis)
+    name: str = "problem"
+    source: str | None = None
+    description: str = ""
+
+    def with_changes(self, **changes) -> "Problem":
+        """Copy with dotted-path changes, e.g. ``{"wing.sweep": 0.3}``.
+
+        Nested keys address dataclass fields: ``wing.section.E_over_G``.
+        """
+        prob = self
+        for path, value in changes.items():
+            prob = _replace_path(prob, path.split("."), value)
+        return prob
+
+
+def _replace_path(obj, parts, value):
+    if len(parts) == 1:
+        return replace(obj, **{parts[0]: value})
+    head = parts[0]
+    return replace(obj, **{head: _replace_path(getattr(obj, head), parts[1:], value)})
+
+
+def is_finite_number(x) -> bool:
+    """True for a real, finite int/float (not bool)."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)

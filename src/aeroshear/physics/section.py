@@ -1,0 +1,58 @@
+"""Section stiffness of the shear-deformable plate-beam, report eqs (2.42)-(2.47).
+
+All functions accept floats or CasADi scalars.  Shear stiffnesses are returned as
+*compliances* (1/Ā55, 1/ā55) so that the Kirchhoff limit E/G' = 0 is exactly a
+zero compliance, never a huge stiffness (DESIGN.md §2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["SectionStiffness", "plate_stiffness"]
+
+
+@dataclass(frozen=True)
+class SectionStiffness:
+    """One-dimensional stiffness of a section about the elastic (reference) axis.
+
+    Attributes
+    ----------
+    EI : D̄22, bending stiffness [N m^2].
+    GJ : 4 D̄66, Saint-Venant torsional stiffness (Kirchhoff limit) [N m^2].
+    shear_compliance : 1/Ā55, transverse shear compliance [1/N] (0 = rigid).
+    torsion_shear_compliance : 1/ā55, chordwise shear compliance [1/(N m^2)] (0 = rigid).
+    EGamma : d̄22, warping-like stiffness [N m^4]; None = no warping.
+    """
+
+    EI: object
+    GJ: object
+    shear_compliance: object
+    torsion_shear_compliance: object
+    EGamma: object | None
+
+
+def plate_stiffness(E, E_over_G, nu, chord, thickness) -> SectionStiffness:
+    """Stiffness of a homogeneous single-layer plate section, eqs (2.42)-(2.47).
+
+    ``Ā55 = t c G'``, ``ā55 = G' c³ t / 12``, ``D̄22 = E c t³ / (12 (1-ν²))``,
+    ``d̄22 = E c³ t³ / (144 (1-ν²))``, ``D̄26 = 0``, ``D̄66 = E c t³ / (24 (1+ν))``,
+    with ``G' = E / (E/G')``.
+
+    Parameters
+    ----------
+    E : Young's modulus [Pa].
+    E_over_G : E/G' [-] (0 = Kirchhoff, exact).
+    nu : Poisson's ratio [-].
+    chord : c [m].
+    thickness : t [m].
+    """
+    c, t = chord, thickness
+    EI = E * c * t**3 / (12.0 * (1.0 - nu**2))
+    D66 = E * c * t**3 / (24.0 * (1.0 + nu))
+    d22 = E * c**3 * t**3 / (144.0 * (1.0 - nu**2))
+    # 1/Ā55 = (E/G')/(E t c);  1/ā55 = 12 (E/G') / (E c³ t)
+    s_shear = E_over_G / (E * t * c)
+    s_torsion = 12.0 * E_over_G / (E * c**3 * t)
+    return SectionStiffness(EI=EI, GJ=4.0 * D66, shear_compliance=s_shear,
+                            torsion_shear_compliance=s_torsion, EGamma=d22)

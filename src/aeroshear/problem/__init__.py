@@ -1,0 +1,81 @@
+"""Problem files: TOML input, validated and converted into :class:`aeroshear.model.Problem`.
+
+Public API
+----------
+load_problem(path)
+    Read a TOML problem file.
+parse_problem(data, source=None)
+    Validate an already-parsed dictionary.
+ureg
+    The shared pint unit registry.
+
+Every failure is an :class:`aeroshear.errors.InputError` naming the file, the
+dotted key, the offending value and what is allowed.  The file format is
+described in ``docs/problem-files.md``.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+
+from aeroshear.errors import InputError
+from aeroshear.model import Problem
+from aeroshear.problem.schema import ACCEPTED_KEYS, SCHEMA, TABLES, Key, parse_problem
+from aeroshear.problem.units import DIMENSIONS, Dimension, to_si, ureg
+
+__all__ = [
+    "load_problem",
+    "parse_problem",
+    "ACCEPTED_KEYS",
+    "SCHEMA",
+    "TABLES",
+    "Key",
+    "Dimension",
+    "DIMENSIONS",
+    "to_si",
+    "ureg",
+]
+
+
+def load_problem(path: str | os.PathLike[str]) -> Problem:
+    """Read, validate and convert a TOML problem file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The problem file (TOML, UTF-8).
+
+    Returns
+    -------
+    Problem
+        The validated problem in SI units; ``Problem.source`` is ``str(path)``
+        and the default ``Problem.name`` is the file name without extension.
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read, is not valid TOML (the message carries the
+        TOML parser's line and column) or does not describe a valid problem.
+    """
+    try:
+        file = os.fspath(path)
+    except TypeError:
+        raise InputError("expected a file path", value=path) from None
+    file = str(file)
+    try:
+        with open(file, "rb") as handle:
+            data = tomllib.load(handle)
+    except FileNotFoundError:
+        raise InputError("problem file not found", file=file, value=file) from None
+    except IsADirectoryError:
+        raise InputError("expected a problem file, got a directory", file=file,
+                         value=file) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"invalid TOML: {exc}", file=file) from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"invalid TOML: the file is not UTF-8 text ({exc.reason} at byte "
+                         f"{exc.start})", file=file) from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot read the problem file: {exc}", file=file) from None
+    return parse_problem(data, source=file)

@@ -1,0 +1,639 @@
+"""Schema of problem files and their conversion into :class:`aeroshear.model.Problem`.
+
+The schema is a flat list of :class:`Key` specifications (table, name, kind,
+dimension, range).  :func:`parse_problem` validates a problem in four passes,
+each raising :class:`~aeroshear.errors.InputError` at the first problem found:
+
+1. shape: the top level and every table are tables; no unknown table or key
+   (with a "did you mean" suggestion);
+2. form: which wing form (nondimensional / dimensional) and which structural
+   model (plate / beam) the file uses; keys that do not belong to that form or
+   model, mutually exclusive keys given together, and missing required keys;
+3. values: type, dimension (unit conversion to SI), finiteness and range of
+   every key given;
+4. derivations and cross-checks: density and temperature from the ISA,
+   speed of sound, Mach number / airspeed, and the needs of the analyses.
+
+The loader only converts and validates; it contains no aeroelastic physics.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from aeroshear.errors import InputError
+from aeroshear.model import ANALYSES, Aero, Analysis, Beam, Flow, Plate, Problem, Wing
+from aeroshear.physics import atmosphere
+from aeroshear.problem.units import DIMENSIONS, to_si
+
+__all__ = ["Key", "SCHEMA", "TABLES", "ACCEPTED_KEYS", "parse_problem", "key_spec"]
+
+Kind = Literal["quantity", "integer", "boolean", "string", "choice", "run", "lift_slope"]
+Form = Literal["nondimensional", "dimensional"]
+Model = Literal["plate", "beam"]
+
+_DEG = math.pi / 180.0
+
+#: The tables a problem file may contain, in documentation order.
+TABLES = ("wing", "structure", "aero", "flow", "analysis")
+
+
+@dataclass(frozen=True)
+class Key:
+    """Specification of one problem-file key.
+
+    Attributes
+    ----------
+    table : str
+        Table name (``""`` for the top level).
+    name : str
+        Key name inside the table.
+    kind : str
+        ``"quantity"`` (number or unit string, converted to SI), ``"integer"``,
+        ``"boolean"``, ``"string"``, ``"choice"`` (one of :attr:`choices`),
+        ``"run"`` (list of analysis names) or ``"lift_slope"``.
+    dimension : str or None
+        Name of the expected dimension in :data:`~aeroshear.problem.units.DIMENSIONS`.
+    low, high : float or None
+        Range limits in SI units.
+    low_open, high_open : bool
+        True if the limit itself is excluded.
+    allowed : str
+        Human description of the allowed values, used in error messages.
+    choices : tuple of str
+        Allowed strings of a ``"choice"`` key.
+    form : str or None
+        Wing form the key is restricted to (``None``: both forms).
+    model : str or None
+        Structural model the key is restricted to (``None``: both models).
+    """
+
+    table: str
+    name: str
+    kind: Kind
+    dimension: str | None = None
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+    allowed: str = ""
+    choices: tuple[str, ...] = ()
+    form: Form | None = None
+    model: Model | None = None
+
+    @property
+    def dotted(self) -> str:
+        """Dotted key, e.g. ``"wing.sweep"``."""
+        return f"{self.table}.{self.name}" if self.table else self.name
+
+
+def _q(table: str, name: str, dimension: str, allowed: str, *, low: float | None = None,
+       high: float | None = None, low_open: bool = False, high_open: bool = False,
+       form: Form | None = None, model: Model | None = None) -> Key:
+    return Key(table, name, "quantity", dimension, low, high, low_open, high_open, allowed,
+               form=form, model=model)
+
+
+_PLATE_TC = "0 < t/c <= 0.3"
+
+#: Every key a problem file may contain.
+SCHEMA: tuple[Key, ...] = (
+    # top level
+    Key("", "name", "string", allowed="a non-empty string (default: the file name without extension)"),
+    Key("", "description", "string", allowed="a string"),
+    # [wing]
+    _q("wing", "aspect_ratio", "dimensionless", "AR = full span / chord > 0",
+       low=0.0, low_open=True, form="nondimensional"),
+    _q("wing", "semi_span", "length", "semi-span l > 0 (a length)",
+       low=0.0, low_open=True, form="dimensional"),
+    _q("wing", "chord", "length", "chord c > 0 (a length)",
+       low=0.0, low_open=True, form="dimensional"),
+    _q("wing", "sweep", "angle", "-80 deg < sweep < 80 deg (positive = swept back)",
+       low=-80 * _DEG, high=80 * _DEG, low_open=True, high_open=True),
+    _q("wing", "elastic_offset", "dimensionless", "-1 < e/c < 1",
+       low=-1.0, high=1.0, low_open=True, high_open=True),
+    _q("wing", "elastic_axis", "dimensionless", "0 <= x_ea/c <= 1 (from the leading edge)",
+       low=0.0, high=1.0),
+    _q("wing", "aerodynamic_center", "dimensionless", "0 <= x_ac/c <= 1 (from the leading edge)",
+       low=0.0, high=1.0),
+    _q("wing", "thickness_ratio", "dimensionless", _PLATE_TC,
+       low=0.0, high=0.3, low_open=True, model="plate"),
+    # [structure]
+    Key("structure", "model", "choice", allowed="'plate' or 'beam'", choices=("plate", "beam")),
+    _q("structure", "poisson", "dimensionless", "-1 < nu < 0.5",
+       low=-1.0, high=0.5, low_open=True, high_open=True, model="plate"),
+    _q("structure", "E_over_G", "dimensionless", "0 <= E/G' <= 1e4 (0 = Kirchhoff plate)",
+       low=0.0, high=1.0e4, model="plate"),
+    _q("structure", "thickness_ratio", "dimensionless", _PLATE_TC,
+       low=0.0, high=0.3, low_open=True, model="plate"),
+    _q("structure", "youngs_modulus", "pressure", "E > 0 (a pressure)",
+       low=0.0, low_open=True, form="dimensional", model="plate"),
+    _q("structure", "shear_modulus", "pressure", "G' > 0 (a pressure)",
+       low=0.0, low_open=True, form="dimensional", model="plate"),
+    _q("structure", "EI", "force_length2", "EI > 0 (force*length^2)",
+       low=0.0, low_open=True, form="dimensional", model="beam"),
+    _q("structure", "GJ", "force_length2", "GJ > 0 (force*length^2)",
+       low=0.0, low_open=True, form="dimensional", model="beam"),
+    _q("structure", "GA", "force", "GA > 0 (a force); omit for a beam rigid in shear",
+       low=0.0, low_open=True, form="dimensional", model="beam"),
+    _q("structure", "GA_torsion", "force_length2",
+       "GA_torsion > 0 (force*length^2); omit for a rigid chordwise shear",
+       low=0.0, low_open=True, form="dimensional", model="beam"),
+    _q("structure", "EGamma", "force_length4", "EGamma > 0 (force*length^4); omit for no warping",
+       low=0.0, low_open=True, form="dimensional", model="beam"),
+    # [aero]
+    Key("aero", "lift_slope", "lift_slope", "per_angle", low=0.0, low_open=True,
+        allowed="'paper' or a lift slope > 0 (bare number in 1/rad, or e.g. '0.11 1/deg')"),
+    Key("aero", "compressible", "boolean", allowed="true or false"),
+    _q("aero", "cm_ac", "dimensionless", "-1 < cm_ac < 1",
+       low=-1.0, high=1.0, low_open=True, high_open=True),
+    # [flow]
+    _q("flow", "mach", "dimensionless", "0 <= M < 10", low=0.0, high=10.0, high_open=True),
+    _q("flow", "airspeed", "velocity", "V >= 0 (a speed)", low=0.0, form="dimensional"),
+    _q("flow", "density", "density", "rho > 0 (a density)", low=0.0, low_open=True,
+       form="dimensional"),
+    _q("flow", "altitude", "length",
+       f"{atmosphere.ALTITUDE_MIN:g} m <= h <= {atmosphere.ALTITUDE_MAX:g} m "
+       "(geopotential, standard-atmosphere table)",
+       low=atmosphere.ALTITUDE_MIN, high=atmosphere.ALTITUDE_MAX, form="dimensional"),
+    _q("flow", "temperature", "temperature", "0 K < T < 1000 K",
+       low=0.0, high=1000.0, low_open=True, high_open=True),
+    _q("flow", "angle_of_attack", "angle", "-30 deg < alpha < 30 deg",
+       low=-30 * _DEG, high=30 * _DEG, low_open=True, high_open=True),
+    _q("flow", "Qn", "dimensionless", "Qn >= 0", low=0.0),
+    # [analysis]
+    Key("analysis", "run", "run", allowed="a non-empty list of distinct names from "
+        + ", ".join(repr(a) for a in ANALYSES)),
+    Key("analysis", "roots", "integer", low=1, high=20, allowed="an integer 1 <= roots <= 20"),
+    _q("analysis", "Qn_max", "dimensionless", "Qn_max > 0", low=0.0, low_open=True),
+    Key("analysis", "nodes", "integer", low=8, high=200, allowed="an integer 8 <= nodes <= 200"),
+    Key("analysis", "backend", "choice", allowed="'collocation' or 'exact'",
+        choices=("collocation", "exact")),
+    Key("analysis", "output_points", "integer", low=2, high=2001,
+        allowed="an integer 2 <= output_points <= 2001"),
+)
+
+_BY_DOTTED: dict[str, Key] = {k.dotted: k for k in SCHEMA}
+
+#: Dotted names of every accepted key (top-level keys have no dot).
+ACCEPTED_KEYS: frozenset[str] = frozenset(_BY_DOTTED)
+
+
+def key_spec(dotted: str) -> Key:
+    """The :class:`Key` of a dotted key name such as ``"flow.mach"``."""
+    return _BY_DOTTED[dotted]
+
+
+def _keys_of(table: str) -> list[str]:
+    return [k.name for k in SCHEMA if k.table == table]
+
+
+def _type_name(value: Any) -> str:
+    if isinstance(value, bool):
+        return "boolean"
+    if isinstance(value, Mapping):
+        return "table"
+    if isinstance(value, (list, tuple)):
+        return "list"
+    if isinstance(value, (int, float)):
+        return "number"
+    if isinstance(value, str):
+        return "string"
+    return type(value).__name__
+
+
+def _suggest(word: str, candidates: list[str]) -> str:
+    close = difflib.get_close_matches(word, candidates, n=1, cutoff=0.6)
+    if not close:
+        lowered = {c.lower(): c for c in candidates}
+        close = difflib.get_close_matches(word.lower(), list(lowered), n=1, cutoff=0.6)
+        close = [lowered[c] for c in close]
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
+class _Parser:
+    """One validation run over one problem dictionary."""
+
+    def __init__(self, data: Mapping[str, Any], source: str | None):
+        self.data = data
+        self.file = source
+        self.values: dict[str, Any] = {}
+
+    # -- helpers ----------------------------------------------------------
+    def error(self, message: str, key: str | None = None, value: Any = None,
+              allowed: str | None = None) -> InputError:
+        return InputError(message, file=self.file, key=key, value=value, allowed=allowed)
+
+    def table(self, name: str) -> Mapping[str, Any]:
+        return self.data.get(name, {})
+
+    def has(self, dotted: str) -> bool:
+        table, _, name = dotted.rpartition(".")
+        return name in (self.table(table) if table else self.data)
+
+    def raw(self, dotted: str) -> Any:
+        table, _, name = dotted.rpartition(".")
+        return (self.table(table) if table else self.data)[name]
+
+    def get(self, dotted: str, default: Any = None) -> Any:
+        return self.values.get(dotted, default)
+
+    # -- pass 1: shape ----------------------------------------------------
+    def check_shape(self) -> None:
+        top_keys = _keys_of("") + list(TABLES)
+        for name, value in self.data.items():
+            if not isinstance(name, str):
+                raise self.error("keys must be strings", value=name)
+            if name in TABLES:
+                if not isinstance(value, Mapping):
+                    raise self.error(f"expected a table [{name}], got a {_type_name(value)}",
+                                     key=name, value=value, allowed=f"a TOML table [{name}]")
+                continue
+            if name not in top_keys:
+                what = "table" if isinstance(value, Mapping) else "key"
+                raise self.error(f"unknown {what} '{name}'{_suggest(name, top_keys)}",
+                                 key=name, value=value,
+                                 allowed="top-level keys " + ", ".join(_keys_of(""))
+                                 + " and tables " + ", ".join(f"[{t}]" for t in TABLES))
+        for table in TABLES:
+            valid = _keys_of(table)
+            for name, value in self.table(table).items():
+                if not isinstance(name, str):
+                    raise self.error("keys must be strings", key=table, value=name)
+                if name not in valid:
+                    dotted = f"{table}.{name}"
+                    what = "table" if isinstance(value, Mapping) else "key"
+                    raise self.error(f"unknown {what} '{dotted}'{_suggest(name, valid)}",
+                                     key=dotted, value=value,
+                                     allowed=f"keys of [{table}]: " + ", ".join(valid))
+
+    # -- pass 2: form ------------------------------------------------------
+    def check_form(self) -> tuple[Form, Model]:
+        form = self._wing_form()
+        model = self._model(form)
+        for spec in SCHEMA:
+            if not self.has(spec.dotted):
+                continue
+            if spec.form is not None and spec.form != form:
+                raise self._wrong_form(spec)
+            if spec.model is not None and spec.model != model:
+                raise self.error(
+                    f"'{spec.dotted}' is accepted only with structure.model = '{spec.model}' "
+                    f"(this problem has structure.model = '{model}')",
+                    key=spec.dotted, value=self.raw(spec.dotted),
+                    allowed=f"keys of structure.model = '{model}': "
+                    + ", ".join(k.dotted for k in SCHEMA
+                                if k.model == model and k.form in (None, form)))
+        self._exclusive("wing.elastic_offset", "wing.elastic_axis")
+        self._exclusive("wing.elastic_offset", "wing.aerodynamic_center")
+        self._exclusive("wing.thickness_ratio", "structure.thickness_ratio")
+        self._exclusive("structure.E_over_G", "structure.shear_modulus")
+        self._exclusive("flow.density", "flow.altitude")
+        self._require_form_keys(form, model)
+        return form, model
+
+    def _wing_form(self) -> Form:
+        if "wing" not in self.data:
+            raise self.error("missing required table [wing]", key="wing",
+                             allowed="[wing] with aspect_ratio (nondimensional wing) or "
+                                     "semi_span and chord (dimensional wing)")
+        nondim = self.has("wing.aspect_ratio")
+        dim = [k for k in ("wing.semi_span", "wing.chord") if self.has(k)]
+        if nondim and dim:
+            raise self.error(
+                f"mixes the nondimensional wing ('wing.aspect_ratio') with the dimensional "
+                f"wing ('{dim[0]}'); describe the wing in one form only",
+                key="wing.aspect_ratio", value=self.raw("wing.aspect_ratio"),
+                allowed="either wing.aspect_ratio or wing.semi_span and wing.chord")
+        if not nondim and not dim:
+            raise self.error(
+                "missing required key: give 'wing.aspect_ratio' (nondimensional wing) or "
+                "'wing.semi_span' and 'wing.chord' (dimensional wing)",
+                key="wing.aspect_ratio")
+        return "nondimensional" if nondim else "dimensional"
+
+    def _model(self, form: Form) -> Model:
+        model = self.convert(key_spec("structure.model"), default="plate")
+        if form == "nondimensional" and model != "plate":
+            raise self.error(
+                "the nondimensional wing (wing.aspect_ratio) is a plate with E = 1 and c = 1; "
+                "structure.model = 'beam' needs a dimensional wing (wing.semi_span, "
+                "wing.chord)", key="structure.model", value=model, allowed="'plate'")
+        return model
+
+    def _wrong_form(self, spec: Key) -> InputError:
+        value = self.raw(spec.dotted)
+        if spec.table == "wing":  # semi_span / chord with aspect_ratio is handled earlier
+            return self.error(f"'{spec.dotted}' belongs to the {spec.form} wing form",
+                              key=spec.dotted, value=value)
+        if spec.table == "flow":
+            return self.error(
+                f"the nondimensional wing (wing.aspect_ratio) has no Young's modulus or "
+                f"chord, so '{spec.dotted}' cannot be used; give flow.Qn (normalized dynamic "
+                "pressure) instead, or describe the wing dimensionally (wing.semi_span, "
+                "wing.chord and a dimensional [structure])",
+                key=spec.dotted, value=value,
+                allowed="flow keys of the nondimensional wing: mach, temperature, "
+                        "angle_of_attack, Qn")
+        return self.error(
+            f"the nondimensional wing (wing.aspect_ratio) has E = 1 and c = 1; "
+            f"'{spec.dotted}' needs the dimensional wing (wing.semi_span, wing.chord)",
+            key=spec.dotted, value=value,
+            allowed="structure keys of the nondimensional wing: model, poisson, E_over_G, "
+                    "thickness_ratio")
+
+    def _exclusive(self, a: str, b: str) -> None:
+        if self.has(a) and self.has(b):
+            raise self.error(f"give either '{a}' or '{b}', not both", key=b, value=self.raw(b),
+                             allowed=f"one of '{a}' and '{b}'")
+
+    def _missing(self, dotted: str, hint: str = "") -> InputError:
+        spec = key_spec(dotted)
+        return self.error(f"missing required key '{dotted}'{hint}", key=dotted,
+                          allowed=spec.allowed)
+
+    def _require_form_keys(self, form: Form, model: Model) -> None:
+        required = ["wing.aspect_ratio"] if form == "nondimensional" else [
+            "wing.semi_span", "wing.chord"]
+        required.append("wing.sweep")
+        for dotted in required:
+            if not self.has(dotted):
+                raise self._missing(dotted)
+        has_ea, has_ac = self.has("wing.elastic_axis"), self.has("wing.aerodynamic_center")
+        if not (self.has("wing.elastic_offset") or has_ea or has_ac):
+            raise self._missing("wing.elastic_offset",
+                                " (or both 'wing.elastic_axis' and 'wing.aerodynamic_center')")
+        if has_ea != has_ac:
+            other = "wing.aerodynamic_center" if has_ea else "wing.elastic_axis"
+            raise self._missing(other, f" (it goes with "
+                                f"'{'wing.elastic_axis' if has_ea else 'wing.aerodynamic_center'}')")
+        if model == "plate":
+            if not (self.has("wing.thickness_ratio") or self.has("structure.thickness_ratio")):
+                raise self._missing("structure.thickness_ratio", " (or 'wing.thickness_ratio')")
+            if form == "dimensional":
+                if not self.has("structure.youngs_modulus"):
+                    raise self._missing("structure.youngs_modulus")
+                if not (self.has("structure.E_over_G") or self.has("structure.shear_modulus")):
+                    raise self._missing("structure.E_over_G",
+                                        " (or 'structure.shear_modulus'; E_over_G = 0 is a "
+                                        "Kirchhoff plate)")
+        else:
+            for dotted in ("structure.EI", "structure.GJ"):
+                if not self.has(dotted):
+                    raise self._missing(dotted)
+
+    # -- pass 3: values ---------------------------------------------------
+    def convert_all(self) -> None:
+        for spec in SCHEMA:
+            if self.has(spec.dotted):
+                self.values[spec.dotted] = self.convert(spec)
+
+    def convert(self, spec: Key, default: Any = None) -> Any:
+        """Validated, converted value of ``spec`` (``default`` when absent)."""
+        if not self.has(spec.dotted):
+            return default
+        raw = self.raw(spec.dotted)
+        key = spec.dotted
+        if spec.kind == "string":
+            if not isinstance(raw, str):
+                raise self.error(f"expected a string, got a {_type_name(raw)}", key, raw,
+                                 spec.allowed)
+            if spec.name == "name" and not raw.strip():
+                raise self.error("must not be empty", key, raw, spec.allowed)
+            return raw
+        if spec.kind == "boolean":
+            if not isinstance(raw, bool):
+                raise self.error(f"expected a TOML boolean (true or false), got a "
+                                 f"{_type_name(raw)}", key, raw, spec.allowed)
+            return raw
+        if spec.kind == "choice":
+            if not isinstance(raw, str):
+                raise self.error(f"expected a string, got a {_type_name(raw)}", key, raw,
+                                 spec.allowed)
+            if raw not in spec.choices:
+                raise self.error(f"unknown value{_suggest(raw, list(spec.choices))}", key, raw,
+                                 spec.allowed)
+            return raw
+        if spec.kind == "integer":
+            if isinstance(raw, bool) or not isinstance(raw, int):
+                raise self.error(f"expected a TOML integer (like 3, not 3.0 or \"3\"), got a "
+                                 f"{_type_name(raw)}", key, raw, spec.allowed)
+            self._check_range(spec, raw, raw)
+            return int(raw)
+        if spec.kind == "run":
+            return self._convert_run(spec, raw)
+        if spec.kind == "lift_slope" and raw == "paper":
+            return "paper"
+        try:
+            value = to_si(raw, DIMENSIONS[spec.dimension], key=key, file=self.file)
+        except InputError as exc:
+            if spec.kind == "lift_slope":
+                exc = self.error(exc.message, key, raw, spec.allowed)
+            raise exc from None
+        self._check_range(spec, value, raw)
+        return value
+
+    def _check_range(self, spec: Key, value: float, raw: Any) -> None:
+        too_low = spec.low is not None and (value < spec.low
+                                            or (spec.low_open and value == spec.low))
+        too_high = spec.high is not None and (value > spec.high
+                                              or (spec.high_open and value == spec.high))
+        if too_low or too_high:
+            shown = ""
+            if isinstance(raw, str) and spec.dimension:
+                unit = DIMENSIONS[spec.dimension].si_unit
+                shown = f": it is {value:.6g} {unit}" if unit != "dimensionless" else f": it is {value:.6g}"
+            raise self.error(f"out of range{shown}", spec.dotted, raw, spec.allowed)
+
+    def _convert_run(self, spec: Key, raw: Any) -> tuple[str, ...]:
+        if not isinstance(raw, (list, tuple)):
+            raise self.error(f"expected a list of strings such as [\"divergence\"], got a "
+                             f"{_type_name(raw)}", spec.dotted, raw, spec.allowed)
+        if not raw:
+            raise self.error("the list of analyses must not be empty", spec.dotted, raw,
+                             spec.allowed)
+        seen: list[str] = []
+        for item in raw:
+            if not isinstance(item, str):
+                raise self.error(f"expected analysis names (strings), got a {_type_name(item)} "
+                                 f"{item!r}", spec.dotted, raw, spec.allowed)
+            if item not in ANALYSES:
+                raise self.error(f"unknown analysis '{item}'{_suggest(item, list(ANALYSES))}",
+                                 spec.dotted, raw, spec.allowed)
+            if item in seen:
+                raise self.error(f"analysis '{item}' is listed twice", spec.dotted, raw,
+                                 spec.allowed)
+            seen.append(item)
+        return tuple(seen)
+
+    # -- pass 4: build ----------------------------------------------------
+    def build_wing(self, form: Form, model: Model) -> Wing:
+        get = self.get
+        if self.has("wing.elastic_offset"):
+            offset = get("wing.elastic_offset")
+        else:
+            offset = get("wing.elastic_axis") - get("wing.aerodynamic_center")
+            if not -1.0 < offset < 1.0:
+                raise self.error(
+                    f"the elastic offset wing.elastic_axis - wing.aerodynamic_center = "
+                    f"{offset:g} must lie strictly between -1 and 1",
+                    "wing.elastic_axis", self.raw("wing.elastic_axis"),
+                    key_spec("wing.elastic_offset").allowed)
+        thickness = get("wing.thickness_ratio", get("structure.thickness_ratio"))
+        if form == "nondimensional":
+            ar = get("wing.aspect_ratio")
+            section = Plate(youngs_modulus=1.0, E_over_G=get("structure.E_over_G", 0.0),
+                            poisson=get("structure.poisson", 0.25), thickness_ratio=thickness)
+            return Wing(semi_span=ar / 2.0, chord=1.0, sweep=get("wing.sweep"),
+                        elastic_offset=offset, section=section, dimensional=False)
+        if model == "plate":
+            youngs = get("structure.youngs_modulus")
+            if self.has("structure.shear_modulus"):
+                e_over_g = youngs / get("structure.shear_modulus")
+                spec = key_spec("structure.E_over_G")
+                if not (math.isfinite(e_over_g) and e_over_g <= spec.high):
+                    raise self.error(
+                        f"E/G' = {e_over_g:.6g} from structure.youngs_modulus / "
+                        f"structure.shear_modulus is out of range",
+                        "structure.shear_modulus", self.raw("structure.shear_modulus"),
+                        spec.allowed)
+            else:
+                e_over_g = get("structure.E_over_G")
+            section: Plate | Beam = Plate(youngs_modulus=youngs, E_over_G=e_over_g,
+                                          poisson=get("structure.poisson", 0.25),
+                                          thickness_ratio=thickness)
+        else:
+            section = Beam(EI=get("structure.EI"), GJ=get("structure.GJ"),
+                           GA=get("structure.GA"), GA_torsion=get("structure.GA_torsion"),
+                           EGamma=get("structure.EGamma"))
+        return Wing(semi_span=get("wing.semi_span"), chord=get("wing.chord"),
+                    sweep=get("wing.sweep"), elastic_offset=offset, section=section,
+                    dimensional=True)
+
+    def build_aero(self) -> Aero:
+        return Aero(lift_slope=self.get("aero.lift_slope", "paper"),
+                    compressible=self.get("aero.compressible", False),
+                    cm_ac=self.get("aero.cm_ac", 0.0))
+
+    def build_flow(self, form: Form) -> Flow:
+        get = self.get
+        mach, airspeed = get("flow.mach"), get("flow.airspeed")
+        altitude, density = get("flow.altitude"), get("flow.density")
+        temperature = get("flow.temperature")
+        if altitude is not None:
+            atm = atmosphere.isa(altitude)
+            density = atm.density
+            if temperature is None:
+                temperature = atm.temperature
+        a = atmosphere.speed_of_sound(temperature) if temperature is not None else None
+        if a is not None and mach is not None and airspeed is not None:
+            implied = mach * a
+            if abs(airspeed - implied) > 0.005 * max(airspeed, implied):
+                raise self.error(
+                    f"'flow.mach' = {mach:.6g} and 'flow.airspeed' = {airspeed:.6g} m/s "
+                    f"disagree: with a speed of sound of {a:.6g} m/s the Mach number gives "
+                    f"{implied:.6g} m/s (they must agree to 0.5 %); give only one of them",
+                    key="flow.airspeed", value=self.raw("flow.airspeed"),
+                    allowed="an airspeed within 0.5 % of mach * speed_of_sound")
+        elif a is not None and mach is None and airspeed is not None:
+            mach = airspeed / a
+            spec = key_spec("flow.mach")
+            if not mach < spec.high:
+                raise self.error(
+                    f"the airspeed gives Mach {mach:.6g} with a speed of sound of {a:.6g} m/s",
+                    key="flow.airspeed", value=self.raw("flow.airspeed"), allowed=spec.allowed)
+        elif a is not None and mach is not None and airspeed is None and form == "dimensional":
+            # the nondimensional wing has no airspeed: its speeds are never reported
+            airspeed = mach * a
+        return Flow(mach=mach, airspeed=airspeed, density=density, altitude=altitude,
+                    temperature=temperature, speed_of_sound=a,
+                    angle_of_attack=get("flow.angle_of_attack", 0.0), Qn=get("flow.Qn"))
+
+    def build_analysis(self) -> Analysis:
+        default = Analysis()
+        return Analysis(run=self.get("analysis.run", default.run),
+                        roots=self.get("analysis.roots", default.roots),
+                        Qn_max=self.get("analysis.Qn_max", default.Qn_max),
+                        nodes=self.get("analysis.nodes", default.nodes),
+                        backend=self.get("analysis.backend", default.backend),
+                        output_points=self.get("analysis.output_points", default.output_points))
+
+    def cross_check(self, wing: Wing, aero: Aero, flow: Flow, analysis: Analysis) -> None:
+        if aero.compressible and flow.mach is None:
+            raise self.error(
+                "aero.compressible = true needs a Mach number: give 'flow.mach', or "
+                "'flow.airspeed' with 'flow.altitude' or 'flow.temperature'",
+                key="flow.mach", allowed=key_spec("flow.mach").allowed)
+        if "static" in analysis.run and flow.Qn is None:
+            if not wing.dimensional:
+                raise self.error(
+                    "the static analysis of a nondimensional wing needs 'flow.Qn' (normalized "
+                    "dynamic pressure)", key="flow.Qn", allowed=key_spec("flow.Qn").allowed)
+            if flow.airspeed is None:
+                raise self.error(
+                    "the static analysis needs a dynamic pressure: give 'flow.Qn', or "
+                    "'flow.airspeed' (or 'flow.mach' with 'flow.altitude' or "
+                    "'flow.temperature') together with 'flow.density' or 'flow.altitude'",
+                    key="flow.airspeed", allowed=key_spec("flow.airspeed").allowed)
+            if flow.density is None:
+                raise self.error(
+                    "the static analysis needs a dynamic pressure: give 'flow.density' or "
+                    "'flow.altitude' with the airspeed, or 'flow.Qn'",
+                    key="flow.density", allowed=key_spec("flow.density").allowed)
+
+    def parse(self) -> Problem:
+        self.check_shape()
+        form, model = self.check_form()
+        self.convert_all()
+        wing = self.build_wing(form, model)
+        aero = self.build_aero()
+        flow = self.build_flow(form)
+        analysis = self.build_analysis()
+        self.cross_check(wing, aero, flow, analysis)
+        default_name = Path(self.file).stem if self.file else "problem"
+        return Problem(wing=wing, aero=aero, flow=flow, analysis=analysis,
+                       name=self.get("name", default_name) or default_name,
+                       source=self.file, description=self.get("description", ""))
+
+
+def parse_problem(data: Mapping[str, Any], source: str | None = None) -> Problem:
+    """Validate a problem dictionary (as read from TOML) and convert it to SI.
+
+    Parameters
+    ----------
+    data : mapping
+        The problem, e.g. ``tomllib.load(f)``: top-level keys ``name`` and
+        ``description`` and the tables ``wing``, ``structure``, ``aero``,
+        ``flow`` and ``analysis`` (see ``docs/problem-files.md``).
+    source : str, optional
+        Where the data came from (a file path); used in error messages, as
+        :attr:`Problem.source` and for the default name (the file stem).
+
+    Returns
+    -------
+    Problem
+        The validated problem: lengths [m], angles [rad], pressures and
+        moduli [Pa], stiffnesses [N m^2], [N], [N m^4], speeds [m/s],
+        density [kg/m^3], temperature [K].
+
+    Raises
+    ------
+    InputError
+        For any invalid input; it names the file, the dotted key, the value
+        and what is allowed.  No other exception type escapes.
+    """
+    file = None if source is None else str(source)
+    if not isinstance(data, Mapping):
+        raise InputError(f"a problem must be a table of keys, got a {_type_name(data)}",
+                         file=file, value=data)
+    try:
+        return _Parser(data, file).parse()
+    except InputError:
+        raise
+    except (RecursionError, MemoryError):
+        raise InputError("the problem is too deeply nested or too large", file=file) from None

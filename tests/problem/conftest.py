@@ -1,0 +1,61 @@
+"""Shared valid base problems for the problem-file tests."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+NONDIM = {
+    "name": "nondim",
+    "wing": {"aspect_ratio": 10.0, "thickness_ratio": 0.02, "sweep": "-20 deg",
+             "elastic_offset": 0.1},
+    "structure": {"model": "plate", "poisson": 0.25, "E_over_G": 50.0},
+    "flow": {"Qn": 2.0, "mach": 0.5},
+    "analysis": {"run": ["divergence", "static"]},
+}
+
+DIM_BEAM = {
+    "name": "goland",
+    "wing": {"semi_span": "20 ft", "chord": "6 ft", "sweep": "10 deg", "elastic_axis": 0.33,
+             "aerodynamic_center": 0.25},
+    "structure": {"model": "beam", "EI": "23.65e6 lbf*ft^2", "GJ": "2.39e6 lbf*ft^2"},
+    "flow": {"airspeed": "300 knot", "altitude": "10000 ft"},
+    "analysis": {"run": ["divergence", "static"]},
+}
+
+DIM_PLATE = {
+    "wing": {"semi_span": 3.0, "chord": 0.5, "sweep": 0.3, "elastic_offset": 0.05,
+             "thickness_ratio": 0.03},
+    "structure": {"model": "plate", "youngs_modulus": "70 GPa", "E_over_G": 20.0},
+    "flow": {"airspeed": 100.0, "density": 1.2},
+    "analysis": {"run": ["divergence"]},
+}
+
+BASES = {"nondim": NONDIM, "beam": DIM_BEAM, "plate": DIM_PLATE}
+
+
+def fresh(name: str) -> dict:
+    """Deep copy of the base problem ``name`` ("nondim", "beam" or "plate")."""
+    return copy.deepcopy(BASES[name])
+
+
+@pytest.fixture
+def nondim() -> dict:
+    return fresh("nondim")
+
+
+@pytest.fixture
+def beam() -> dict:
+    return fresh("beam")
+
+
+@pytest.fixture
+def plate() -> dict:
+    return fresh("plate")
+
+
+@pytest.fixture
+def bases() -> dict:
+    """All base problems, deep-copied."""
+    return {name: fresh(name) for name in BASES}
