@@ -142,11 +142,28 @@ def _lu(A):
     return lu_factor(A)
 
 
-def _newton(coll: Collocation, k: np.ndarray, Y0: np.ndarray, Q0: float):
+class _NumpyMesh:
+    """Duck-typed stand-in for :class:`Collocation` on a refined mesh (no CasADi graph)."""
+
+    def __init__(self, base: Collocation, k: np.ndarray, N: int):
+        self.structure, self.N, self.n = base.structure, N, base.n
+        self.eta, self.D = chebyshev(N)
+        self.matrices_fn = base.matrices_fn
+        self._ops = _assemble_for(base, k, N)
+
+    def operators(self, k):
+        return self._ops
+
+
+def _newton(coll, k: np.ndarray, Y0: np.ndarray, Q0: float):
     """Bordered Newton from (Y0, Q0). Returns (Qn, Y, residual)."""
     Y0 = np.real(Y0)
     Y0 = Y0 / np.max(np.abs(Y0))
     c = Y0 / np.dot(Y0, Y0)
+    if isinstance(coll, _NumpyMesh):
+        L0, L1, _ = coll.operators(k)
+        Q, Y, _ = bordered_newton(L0, L1, Y0, float(np.real(Q0)), c)
+        return Q, Y, float(np.max(np.abs((L0 - Q * L1) @ Y)))
     x0 = np.concatenate([Y0, [float(np.real(Q0))]])
     try:
         x = np.array(coll.divergence_solver(x0, np.concatenate([k, c]))).ravel()
@@ -219,7 +236,8 @@ def divergence(problem: Problem, *, backend: str | None = None, roots: int | Non
     Raises
     ------
     NumericalError
-        When Newton fails or the two meshes disagree (no silent wrong number).
+        When Newton fails, or when the two meshes still disagree after refining
+        the mesh automatically up to :data:`MAX_NODES` (no silent wrong number).
     """
     an = problem.analysis
     backend = backend or an.backend
@@ -227,12 +245,12 @@ def divergence(problem: Problem, *, backend: str | None = None, roots: int | Non
     Qn_max = Qn_max or an.Qn_max
     st = structure_of(problem)
     N = an.nodes
-    coll = collocation(st, N)
     p = np.array(list(design_parameters(problem).values()))
-    k = np.array(coll.coeff_fn(p)).ravel()
     eta_out = np.linspace(0.0, 1.0, an.output_points)
 
     if backend == "exact":
+        coll = collocation(st, N)
+        k = np.array(coll.coeff_fn(p)).ravel()
         A0, A1, _, _ = (np.array(v) for v in coll.matrices_fn(k))
         found = transfer.divergence_roots(st, A0, A1, Qn_max, roots)
         out = tuple(DivergenceRoot(Qn=q, error_estimate=err, **_dimensional(problem, q))
@@ -240,6 +258,63 @@ def divergence(problem: Problem, *, backend: str | None = None, roots: int | Non
         msg = "" if out else f"no divergence below Qn_max = {Qn_max:g}"
         return DivergenceResult(out, Qn_max, "exact", N, msg)
 
+    tried = []
+    best = None
+    for n_nodes in mesh_sequence(N):
+        try:
+            res = _collocation_divergence(problem, st, n_nodes, p, roots, Qn_max, eta_out)
+        except _MeshError as exc:
+            tried.append(exc.diagnostics)
+            continue
+        if all(r.error_estimate <= TARGET_RTOL * r.Qn for r in res.roots):
+            return res
+        best = res
+        tried.append({"nodes": n_nodes, "relative_error_estimate":
+                      max(r.error_estimate / r.Qn for r in res.roots)})
+    if best is not None:  # accurate to better than ACCEPT_RTOL, but not to TARGET_RTOL: say so
+        worst = max(r.error_estimate / r.Qn for r in best.roots)
+        note = (f"accuracy limited by the mesh: relative error estimate {worst:.1e} "
+                f"at {best.nodes} nodes")
+        msg = f"{best.message}; {note}" if best.message else note
+        return DivergenceResult(best.roots, best.Qn_max, best.backend, best.nodes, msg,
+                                best.complex_roots)
+    raise NumericalError(
+        "divergence: the root is not converged in the mesh (two meshes disagree at every "
+        f"mesh up to {MAX_NODES} nodes)", {"meshes": tried,
+                                           "hint": "a very thin boundary layer (tiny EGamma "
+                                                   "or very large aspect ratio)?"})
+
+
+#: Largest polynomial degree tried automatically when two meshes disagree.
+MAX_NODES = 96
+#: Relative error estimate below which a mesh is accepted at once.
+TARGET_RTOL = 1e-10
+#: Relative error estimate above which a root is never returned.
+ACCEPT_RTOL = 1e-6
+
+
+def mesh_sequence(N: int) -> list[int]:
+    """Meshes tried in turn: N, then doubled while below :data:`MAX_NODES`."""
+    seq = [N]
+    while seq[-1] * 2 <= MAX_NODES:
+        seq.append(seq[-1] * 2)
+    return seq
+
+
+class _MeshError(NumericalError):
+    """Two meshes disagree: try a finer one."""
+
+
+def _collocation_divergence(problem, st, N, p, roots, Qn_max, eta_out) -> DivergenceResult:
+    """Divergence roots on mesh N (CasADi graph of the problem's mesh, NumPy for refinements).
+
+    The CasADi graphs are built for ``problem.analysis.nodes``; an automatically
+    refined mesh (thin boundary layers) runs the same bordered Newton in NumPy
+    instead of building a large graph (build time grows steeply with N).
+    """
+    base = collocation(st, problem.analysis.nodes)
+    k = np.array(base.coeff_fn(p)).ravel()
+    coll = base if N == base.N else _NumpyMesh(base, k, N)
     eig = _eigen_roots(coll, k, Qn_max)
     real_pos = sorted([(q.real, v) for q, v in eig
                        if abs(q.imag) <= 1e-7 * abs(q) and 0.0 < q.real <= Qn_max],
@@ -253,13 +328,14 @@ def divergence(problem: Problem, *, backend: str | None = None, roots: int | Non
     for q0, v in real_pos[:roots]:
         Qc, Yc, res = _newton(coll, k, v, q0)
         Yi = _interp_Y(coll.eta, eta_f, coll.n, Yc)
-        Qf, _, step = bordered_newton(L0f, L1f, Yi, Qc, Yi / np.dot(Yi, Yi))
+        try:
+            Qf, _, step = bordered_newton(L0f, L1f, Yi, Qc, Yi / np.dot(Yi, Yi))
+        except NumericalError as exc:
+            raise _MeshError("second-mesh Newton failed", {"nodes": (N, Nf), **exc.diagnostics})
         err = max(abs(Qf - Qc), step, 2.2e-16 * abs(Qf))
-        if err > 1e-6 * abs(Qf):
-            raise NumericalError(
-                "divergence: the root is not converged in the mesh (two meshes disagree)",
-                {"Qn_coarse": Qc, "Qn_fine": Qf, "nodes": (N, Nf),
-                 "hint": "increase analysis.nodes"})
+        if err > ACCEPT_RTOL * abs(Qf):
+            raise _MeshError("two meshes disagree",
+                             {"Qn_coarse": Qc, "Qn_fine": Qf, "nodes": (N, Nf)})
         out.append(DivergenceRoot(Qn=Qc, error_estimate=err, residual=res,
                                   mode=_mode(coll.eta, k, coll.n, Yc, eta_out),
                                   **_dimensional(problem, Qc)))
@@ -305,7 +381,7 @@ def divergence_sensitivities(problem: Problem, root: int = 0) -> dict:
         raise NumericalError(f"divergence root {root} not found below Qn_max",
                              {"Qn_max": res.Qn_max})
     st = structure_of(problem)
-    N = problem.analysis.nodes
+    N = res.nodes  # the mesh on which the root converged
     coll = collocation(st, N)
     params = design_parameters(problem)
     p = np.array(list(params.values()))

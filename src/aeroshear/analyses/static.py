@@ -19,7 +19,8 @@ from ..model import Problem
 from ..numerics import transfer
 from ..numerics.collocation import _assemble, barycentric_matrix, chebyshev, collocation
 from ..physics.equations import design_parameters, section_stiffness, structure_of
-from .divergence import Qn_from_dynamic_pressure, dynamic_pressure_from_Qn, fine_nodes
+from .divergence import (MAX_NODES, Qn_from_dynamic_pressure, dynamic_pressure_from_Qn,
+                         fine_nodes, mesh_sequence)
 
 __all__ = ["StaticResult", "static_response", "flight_Qn"]
 
@@ -106,24 +107,40 @@ def static_response(problem: Problem, *, Qn: float | None = None,
     backend = backend or problem.analysis.backend
     Q = flight_Qn(problem) if Qn is None else float(Qn)
     st = structure_of(problem)
-    N = problem.analysis.nodes
-    coll = collocation(st, N)
     p = np.array(list(design_parameters(problem).values()))
-    k = np.array(coll.coeff_fn(p)).ravel()
-    A0, A1, g1, r = (np.array(v) for v in coll.matrices_fn(k))
     eta = np.linspace(0.0, 1.0, problem.analysis.output_points)
-    if backend == "exact":
-        Y = transfer.static_response(st, A0 + Q * A1, Q * g1, eta)
-        err = 0.0
-    else:
-        Yn = np.array(coll.static_fn(Q, k)).reshape(N + 1, st.n_states, order="F")
-        Y = barycentric_matrix(coll.eta, eta) @ Yn
+    tried = []
+    base = collocation(st, problem.analysis.nodes)
+    k = np.array(base.coeff_fn(p)).ravel()
+    A0, A1, g1, r = (np.array(v) for v in base.matrices_fn(k))
+    for N in mesh_sequence(problem.analysis.nodes):
+        if backend == "exact":
+            Y = transfer.static_response(st, A0 + Q * A1, Q * g1, eta)
+            err = 0.0
+            break
+        if N == base.N:   # the CasADi graph (differentiable in every parameter)
+            Yn = np.array(base.static_fn(Q, k)).reshape(N + 1, st.n_states, order="F")
+            Y = barycentric_matrix(base.eta, eta) @ Yn
+        else:             # automatically refined mesh: same operator, assembled in NumPy
+            eta_n, D_n = chebyshev(N)
+            L0n, L1n, Fn = _assemble(st, N, D_n, A0, A1, g1)
+            Yn = np.linalg.solve(L0n - Q * L1n, Q * Fn).reshape(N + 1, st.n_states, order="F")
+            Y = barycentric_matrix(eta_n, eta) @ Yn
         Nf = fine_nodes(N)
         eta_f, D_f = chebyshev(Nf)
         L0, L1, F = _assemble(st, Nf, D_f, A0, A1, g1)
         Yf = np.linalg.solve(L0 - Q * L1, Q * F).reshape(Nf + 1, st.n_states, order="F")
         Yf = barycentric_matrix(eta_f, eta) @ Yf
         err = float(np.max(np.abs((Y - Yf) @ r.ravel())))
+        scale = float(np.max(np.abs(Yf @ r.ravel())))
+        if np.all(np.isfinite(Y)) and err <= 1e-8 * max(scale, 1e-300) + 1e-15:
+            break
+        tried.append({"nodes": (N, Nf), "alpha_eff_difference_rad": err})
+    else:
+        from ..errors import NumericalError
+
+        raise NumericalError("static response: not converged in the mesh (two meshes disagree "
+                             f"at every mesh up to {MAX_NODES} nodes)", {"meshes": tried})
     alpha0 = problem.flow.angle_of_attack
     kd = dict(zip(("sigma", "phi", "kappa2", "gamma", "eps", "c_over_l", "a"), k))
     c_over_l = kd["c_over_l"]

@@ -55,6 +55,12 @@ def _at_speed(base: Problem, knots: float, *, compressible: bool, altitude_m: fl
     return base.with_changes(**ch)
 
 
+def _beyond_divergence(problem: Problem, s) -> bool:
+    """True when the static condition lies above the (lowest) divergence pressure."""
+    d = divergence(problem)
+    return d.found and s.Qn >= d.roots[0].Qn
+
+
 def _write_csv(path: Path, header: list[str], columns: list) -> None:
     rows = np.column_stack([np.asarray(c, dtype=float) for c in columns])
     with path.open("w", newline="") as fh:
@@ -122,7 +128,11 @@ def _speed_panels(base: Problem, out: Path, tag: str, speeds, title: str, **chan
             a = np.degrees(s.alpha_eff)
             cols.append(a)
             header.append(f"alpha_eff_deg_{kt:g}kt_{'comp' if comp else 'incomp'}")
-            _alpha_plot(ax, s.eta, a, "compressible" if comp else "incompressible", style)
+            label = "compressible" if comp else "incompressible"
+            if _beyond_divergence(pr, s):
+                label += " (beyond divergence)"
+                style = ":"
+            _alpha_plot(ax, s.eta, a, label, style)
         ax.set_title(f"{kt:g} knots (M = {kt * KNOT / isa(0).speed_of_sound:.2f})")
         ax.legend(fontsize=8)
     fig.suptitle(title)
@@ -153,8 +163,7 @@ def fig3_4(base: Problem, out: Path) -> list[Path]:
         pr = _at_speed(base, 550.0, compressible=True,
                        **{"wing.sweep": math.radians(sw), "wing.section.E_over_G": 0.0})
         s = static_response(pr)
-        d = divergence(pr)
-        beyond = d.found and s.Qn >= d.roots[0].Qn
+        beyond = _beyond_divergence(pr, s)
         if not cols:
             cols.append(s.eta)
             header.append("eta")
@@ -185,7 +194,9 @@ def _shear_panels(base: Problem, out: Path, tag: str, knots: float) -> list[Path
             a = np.degrees(s.alpha_eff)
             cols.append(a)
             header.append(f"alpha_eff_deg_EG{eg:g}_{'comp' if comp else 'incomp'}")
-            _alpha_plot(ax, s.eta, a, f"E/G' = {eg:g}")
+            beyond = _beyond_divergence(pr, s)
+            _alpha_plot(ax, s.eta, a, f"E/G' = {eg:g}" + (" (beyond divergence)" if beyond else ""),
+                        ":" if beyond else "-")
         ax.set_title(("(b) compressible" if comp else "(a) incompressible"))
         ax.legend(fontsize=8)
     fig.suptitle(f"Fig {tag[3:].replace('_', '.')}: effect of transverse shear on α_eff at "
