@@ -202,6 +202,8 @@ class Analysis:
         Numerical backend (exact = transfer matrix / matrix exponential).
     output_points : int
         Number of equally spaced span stations in static-response output.
+    sensitivities : bool
+        Report exact dQn_D/dp (and dq_D/dp) for every design parameter.
     """
 
     run: tuple[str, ...] = ("divergence",)
@@ -210,6 +212,7 @@ class Analysis:
     nodes: int = 24
     backend: Literal["collocation", "exact"] = "collocation"
     output_points: int = 51
+    sensitivities: bool = False
 
 
 @dataclass(frozen=True)

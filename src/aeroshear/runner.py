@@ -14,7 +14,8 @@ from typing import Any
 import numpy as np
 
 from . import __version__
-from .analyses.divergence import DivergenceResult, divergence, matched_divergence
+from .analyses.divergence import (DivergenceResult, divergence, divergence_sensitivities,
+                                  matched_divergence)
 from .analyses.static import StaticResult, static_response
 from .errors import NumericalError
 from .model import Beam, Plate, Problem
@@ -121,6 +122,24 @@ def _inputs(problem: Problem) -> dict[str, Any]:
     return d
 
 
+#: Units of the design parameters (keys of :func:`design_parameters`), for JSON output.
+PARAMETER_UNITS = {"semi_span": "m", "chord": "m", "sweep": "rad", "elastic_offset": "-",
+                   "youngs_modulus": "Pa", "E_over_G": "-", "poisson": "-",
+                   "thickness_ratio": "-", "EI": "N m^2", "GJ": "N m^2",
+                   "shear_compliance": "1/N", "torsion_shear_compliance": "1/(N m^2)",
+                   "EGamma": "N m^4", "mach": "-", "lift_slope": "1/rad", "cm_ac": "-",
+                   "alpha0": "rad"}
+
+
+def _sensitivities(problem: Problem) -> dict[str, Any]:
+    s = divergence_sensitivities(problem)
+    out: dict[str, Any] = {"parameter_units": {k: PARAMETER_UNITS[k] for k in s["dQn_dp"]},
+                           "dQn_dp": s["dQn_dp"]}
+    if "ddynamic_pressure_dp" in s:
+        out["ddynamic_pressure_Pa_dp"] = s["ddynamic_pressure_dp"]
+    return out
+
+
 def run_problem(problem: Problem) -> dict[str, Any]:
     """Run every analysis in ``problem.analysis.run``; return the JSON-ready dict.
 
@@ -137,6 +156,8 @@ def run_problem(problem: Problem) -> dict[str, Any]:
             matched = matched_divergence(problem) if div.found else None
             if matched is not None:
                 results["divergence"]["matched"] = matched
+            if problem.analysis.sensitivities and div.found:
+                results["divergence"]["sensitivities"] = _sensitivities(problem)
         elif name == "static":
             st = static_response(problem)
             d = static_dict(problem, st)

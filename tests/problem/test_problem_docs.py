@@ -74,7 +74,8 @@ VALID: dict[str, tuple[str, object, tuple[str, ...]]] = {
     "analysis.run": ("plate", ["divergence"], ()),
     "analysis.roots": ("nondim", 5, ()),
     "analysis.Qn_max": ("nondim", 500.0, ()),
-    "analysis.nodes": ("nondim", 60, ()),
+    "analysis.nodes": ("nondim", 40, ()),
+    "analysis.sensitivities": ("nondim", True, ()),
     "analysis.backend": ("nondim", "exact", ()),
     "analysis.output_points": ("nondim", 101, ()),
 }

@@ -190,7 +190,7 @@ def test_wrong_dimension(bases, base, dotted, value, fragment):
         ("nondim", "analysis.roots", 0),
         ("nondim", "analysis.roots", 21),
         ("nondim", "analysis.nodes", 7),
-        ("nondim", "analysis.nodes", 201),
+        ("nondim", "analysis.nodes", 49),
         ("nondim", "analysis.output_points", 1),
         ("nondim", "analysis.output_points", 2002),
         ("nondim", "analysis.Qn_max", 0.0),

@@ -142,6 +142,27 @@ def _lu(A):
     return lu_factor(A)
 
 
+def _inverse_iteration(L0: np.ndarray, L1: np.ndarray, q0: float, v: np.ndarray,
+                       steps: int = 2) -> np.ndarray:
+    """Clean an eigenvector guess by shifted inverse iteration ``(L0 - σ L1) x = L1 v``.
+
+    The reduced eigenproblem can return inaccurate eigenvectors when it has a
+    cluster of near-zero eigenvalues (e.g. nearly decoupled bending at tiny
+    sweep); two steps with σ just off the eigenvalue make the guess accurate.
+    """
+    from scipy.linalg import lu_factor, lu_solve
+
+    sigma = q0 * (1.0 + 1e-9) + 1e-12
+    lu = lu_factor(L0 - sigma * L1)
+    x = np.real(v)
+    if not np.any(x):
+        x = np.ones_like(x)
+    for _ in range(steps):
+        x = lu_solve(lu, L1 @ x)
+        x = x / np.max(np.abs(x))
+    return x
+
+
 class _NumpyMesh:
     """Duck-typed stand-in for :class:`Collocation` on a refined mesh (no CasADi graph)."""
 
@@ -291,6 +312,9 @@ MAX_NODES = 96
 TARGET_RTOL = 1e-10
 #: Relative error estimate above which a root is never returned.
 ACCEPT_RTOL = 1e-6
+#: Floor of the error estimate: roundoff of the collocated eigenproblem (64 ulp),
+#: measured against the exact transfer matrix (benchmarks/accuracy.py).
+ROUNDOFF_RTOL = 64 * 2.220446049250313e-16
 
 
 def mesh_sequence(N: int) -> list[int]:
@@ -325,14 +349,16 @@ def _collocation_divergence(problem, st, N, p, roots, Qn_max, eta_out) -> Diverg
     eta_f, _ = chebyshev(Nf)
     L0f, L1f, _ = _assemble_for(coll, k, Nf)
     out = []
+    L0, L1, _ = coll.operators(k)
     for q0, v in real_pos[:roots]:
+        v = _inverse_iteration(L0, L1, q0, v)
         Qc, Yc, res = _newton(coll, k, v, q0)
         Yi = _interp_Y(coll.eta, eta_f, coll.n, Yc)
         try:
             Qf, _, step = bordered_newton(L0f, L1f, Yi, Qc, Yi / np.dot(Yi, Yi))
         except NumericalError as exc:
             raise _MeshError("second-mesh Newton failed", {"nodes": (N, Nf), **exc.diagnostics})
-        err = max(abs(Qf - Qc), step, 2.2e-16 * abs(Qf))
+        err = max(abs(Qf - Qc), step, ROUNDOFF_RTOL * abs(Qf))
         if err > ACCEPT_RTOL * abs(Qf):
             raise _MeshError("two meshes disagree",
                              {"Qn_coarse": Qc, "Qn_fine": Qf, "nodes": (N, Nf)})
@@ -406,7 +432,7 @@ def divergence_sensitivities(problem: Problem, root: int = 0) -> dict:
         f = ca.Function("q", [ps, Qs], [qinf, ca.jacobian(qinf, ps), ca.jacobian(qinf, Qs)])
         qv_, dq_dp, dq_dQ = (np.array(v) for v in f(p, float(Q)))
         total = dq_dp.ravel() + dq_dQ.item() * np.array(J).ravel()
-        out["dynamic_pressure_Pa"] = float(qv_)
+        out["dynamic_pressure_Pa"] = float(qv_.item())
         out["ddynamic_pressure_dp"] = dict(zip(params, total.tolist()))
     return out
 

@@ -99,7 +99,7 @@ def _q(table: str, name: str, dimension: str, allowed: str, *, low: float | None
                form=form, model=model)
 
 
-_PLATE_TC = "0 < t/c <= 0.3"
+_PLATE_TC = "0.001 <= t/c <= 0.3"
 
 #: Every key a problem file may contain.
 SCHEMA: tuple[Key, ...] = (
@@ -107,8 +107,8 @@ SCHEMA: tuple[Key, ...] = (
     Key("", "name", "string", allowed="a non-empty string (default: the file name without extension)"),
     Key("", "description", "string", allowed="a string"),
     # [wing]
-    _q("wing", "aspect_ratio", "dimensionless", "AR = full span / chord > 0",
-       low=0.0, low_open=True, form="nondimensional"),
+    _q("wing", "aspect_ratio", "dimensionless", "0.5 <= AR = full span / chord <= 40",
+       low=0.5, high=40.0, form="nondimensional"),
     _q("wing", "semi_span", "length", "semi-span l > 0 (a length)",
        low=0.0, low_open=True, form="dimensional"),
     _q("wing", "chord", "length", "chord c > 0 (a length)",
@@ -122,7 +122,7 @@ SCHEMA: tuple[Key, ...] = (
     _q("wing", "aerodynamic_center", "dimensionless", "0 <= x_ac/c <= 1 (from the leading edge)",
        low=0.0, high=1.0),
     _q("wing", "thickness_ratio", "dimensionless", _PLATE_TC,
-       low=0.0, high=0.3, low_open=True, model="plate"),
+       low=0.001, high=0.3, model="plate"),
     # [structure]
     Key("structure", "model", "choice", allowed="'plate' or 'beam'", choices=("plate", "beam")),
     _q("structure", "poisson", "dimensionless", "-1 < nu < 0.5",
@@ -130,7 +130,7 @@ SCHEMA: tuple[Key, ...] = (
     _q("structure", "E_over_G", "dimensionless", "0 <= E/G' <= 1e4 (0 = Kirchhoff plate)",
        low=0.0, high=1.0e4, model="plate"),
     _q("structure", "thickness_ratio", "dimensionless", _PLATE_TC,
-       low=0.0, high=0.3, low_open=True, model="plate"),
+       low=0.001, high=0.3, model="plate"),
     _q("structure", "youngs_modulus", "pressure", "E > 0 (a pressure)",
        low=0.0, low_open=True, form="dimensional", model="plate"),
     _q("structure", "shear_modulus", "pressure", "G' > 0 (a pressure)",
@@ -171,11 +171,12 @@ SCHEMA: tuple[Key, ...] = (
         + ", ".join(repr(a) for a in ANALYSES)),
     Key("analysis", "roots", "integer", low=1, high=20, allowed="an integer 1 <= roots <= 20"),
     _q("analysis", "Qn_max", "dimensionless", "Qn_max > 0", low=0.0, low_open=True),
-    Key("analysis", "nodes", "integer", low=8, high=200, allowed="an integer 8 <= nodes <= 200"),
+    Key("analysis", "nodes", "integer", low=8, high=48, allowed="an integer 8 <= nodes <= 48"),
     Key("analysis", "backend", "choice", allowed="'collocation' or 'exact'",
         choices=("collocation", "exact")),
     Key("analysis", "output_points", "integer", low=2, high=2001,
         allowed="an integer 2 <= output_points <= 2001"),
+    Key("analysis", "sensitivities", "boolean", allowed="true or false"),
 )
 
 _BY_DOTTED: dict[str, Key] = {k.dotted: k for k in SCHEMA}
@@ -561,9 +562,16 @@ class _Parser:
                         Qn_max=self.get("analysis.Qn_max", default.Qn_max),
                         nodes=self.get("analysis.nodes", default.nodes),
                         backend=self.get("analysis.backend", default.backend),
-                        output_points=self.get("analysis.output_points", default.output_points))
+                        output_points=self.get("analysis.output_points", default.output_points),
+                        sensitivities=self.get("analysis.sensitivities", default.sensitivities))
 
     def cross_check(self, wing: Wing, aero: Aero, flow: Flow, analysis: Analysis) -> None:
+        if wing.dimensional and not 0.5 <= wing.aspect_ratio <= 40.0:
+            raise self.error(
+                f"the aspect ratio 2 l / c = {wing.aspect_ratio:.6g} is outside the range of "
+                "the slender plate-beam model (and of the mesh refinement)",
+                key="wing.semi_span", value=self.raw("wing.semi_span"),
+                allowed="0.5 <= 2 semi_span / chord <= 40")
         if aero.compressible and flow.mach is None:
             raise self.error(
                 "aero.compressible = true needs a Mach number: give 'flow.mach', or "
