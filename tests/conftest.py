@@ -11,7 +11,7 @@ from aeroshear.model import Aero, Analysis, Beam, Flow, Plate, Problem, Wing
 
 def plate_problem(*, AR=6.67, tbar=0.1, E1=0.0, nu=0.25, ebar=0.1, sweep_deg=-20.0,
                   compressible=False, mach=None, lift_slope="paper", alpha0_deg=5.0, Qn=None,
-                  nodes=24, roots=1, Qn_max=1e4) -> Problem:
+                  nodes=20, roots=1, Qn_max=1e4) -> Problem:
     """Report-style nondimensional plate wing (c = 1, E = 1, l = AR/2)."""
     wing = Wing(semi_span=AR / 2.0, chord=1.0, sweep=math.radians(sweep_deg),
                 elastic_offset=ebar, section=Plate(1.0, E1, nu, tbar), dimensional=False)
@@ -22,7 +22,7 @@ def plate_problem(*, AR=6.67, tbar=0.1, E1=0.0, nu=0.25, ebar=0.1, sweep_deg=-20
 
 
 def beam_problem(*, l=1.0, c=1.0, EI=1.0, GJ=1.0, GA=None, GA_torsion=None, EGamma=None,
-                 ebar=0.1, sweep_deg=0.0, a=2 * math.pi, nodes=24, roots=1, Qn_max=1e4,
+                 ebar=0.1, sweep_deg=0.0, a=2 * math.pi, nodes=20, roots=1, Qn_max=1e4,
                  airspeed=None, density=None, alpha0_deg=0.0) -> Problem:
     wing = Wing(semi_span=l, chord=c, sweep=math.radians(sweep_deg), elastic_offset=ebar,
                 section=Beam(EI=EI, GJ=GJ, GA=GA, GA_torsion=GA_torsion, EGamma=EGamma))

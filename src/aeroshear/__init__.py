@@ -22,6 +22,9 @@ def _limit_blas_threads() -> None:
     import scipy.linalg  # noqa: F401
 
     threads = int(_os.environ.get("AEROSHEAR_BLAS_THREADS", "1"))
+    # BLAS libraries loaded later (CasADi's own OpenBLAS, loaded with its LAPACK plugin)
+    # read this variable when they load
+    _os.environ.setdefault("OPENBLAS_NUM_THREADS", str(threads))
     threadpool_limits(limits=threads, user_api="blas")
 
 

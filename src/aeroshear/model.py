@@ -209,7 +209,7 @@ class Analysis:
     run: tuple[str, ...] = ("divergence",)
     roots: int = 1
     Qn_max: float = 1.0e4
-    nodes: int = 24
+    nodes: int = 20
     backend: Literal["collocation", "exact"] = "collocation"
     output_points: int = 51
     sensitivities: bool = False
