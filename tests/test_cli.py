@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aeroshear.cli import main
-from aeroshear.errors import InputError, NumericalError
+from aeroshear.errors import InputError
 from aeroshear.problem import ACCEPTED_KEYS, parse_problem
 from aeroshear.runner import run_problem
 

@@ -89,17 +89,14 @@ HP = [(-10, 0.50071), (-5, 0.82970), (-1, 1.76164), (0, 2.46740), (0.5, 3.10298)
 
 @pytest.mark.parametrize("R,tau_ref", HP)
 def test_hodges_pierce_coupled(make_beam, R, tau_ref):
-    e, GJ, sweep = 0.1, 1.0, 20.0
-    t = math.tan(math.radians(sweep))
-    # choose EI to give R (R = 0: unswept)
-    if R == 0:
-        pr = make_beam(EI=1.0, GJ=GJ, ebar=e, sweep_deg=0.0, density=1.0)
-        t, s = 0.0, 0.0
-    else:
-        s = math.copysign(sweep, R)
-        EI = GJ * math.tan(math.radians(s)) / (abs(R) * e) * math.copysign(1.0, R) * math.copysign(1.0, s)
-        EI = abs(GJ * math.tan(math.radians(s)) / (R * e))
-        pr = make_beam(EI=EI, GJ=GJ, ebar=e, sweep_deg=s, density=1.0)
+    """τ = q a c e l² cos²Λ / GJ at divergence vs R = GJ l tanΛ / (EI e)  (l = c = 1).
+
+    R < 0 is forward sweep; EI is chosen to give R at |Λ| = 20°.
+    """
+    e, GJ = 0.1, 1.0
+    s = 0.0 if R == 0 else math.copysign(20.0, R)
+    EI = 1.0 if R == 0 else GJ * math.tan(math.radians(s)) / (R * e)
+    pr = make_beam(EI=EI, GJ=GJ, ebar=e, sweep_deg=s, density=1.0)
     q = divergence(pr).roots[0].dynamic_pressure_Pa
     tau = q * 2 * math.pi * e * math.cos(math.radians(s)) ** 2 / GJ
     assert tau == pytest.approx(tau_ref, abs=6e-6)

@@ -9,16 +9,16 @@ difference of α_eff between mesh N and a finer mesh.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, NumericalError
 from ..model import Problem
 from ..numerics import transfer
 from ..numerics.collocation import _assemble, barycentric_matrix, chebyshev, collocation
-from ..physics.equations import design_parameters, section_stiffness, structure_of
+from ..physics.equations import (COEFFICIENTS, design_parameters, section_stiffness,
+                                 structure_of)
 from .divergence import (MAX_NODES, Qn_from_dynamic_pressure, dynamic_pressure_from_Qn,
                          fine_nodes, mesh_sequence)
 
@@ -109,7 +109,7 @@ def static_response(problem: Problem, *, Qn: float | None = None,
     st = structure_of(problem)
     p = np.array(list(design_parameters(problem).values()))
     eta = np.linspace(0.0, 1.0, problem.analysis.output_points)
-    tried = []
+    tried: list[dict] = []
     base = collocation(st, problem.analysis.nodes)
     k = np.array(base.coeff_fn(p)).ravel()
     A0, A1, g1, r = (np.array(v) for v in base.matrices_fn(k))
@@ -137,20 +137,15 @@ def static_response(problem: Problem, *, Qn: float | None = None,
             break
         tried.append({"nodes": (N, Nf), "alpha_eff_difference_rad": err})
     else:
-        from ..errors import NumericalError
-
         raise NumericalError("static response: not converged in the mesh (two meshes disagree "
                              f"at every mesh up to {MAX_NODES} nodes)", {"meshes": tried})
     alpha0 = problem.flow.angle_of_attack
-    kd = dict(zip(("sigma", "phi", "kappa2", "gamma", "eps", "c_over_l", "a"), k))
+    kd = dict(zip(COEFFICIENTS, k))
     c_over_l = kd["c_over_l"]
     sec = section_stiffness(st, design_parameters(problem))
     EI, GJ, l = float(sec.EI), float(sec.GJ), problem.wing.semi_span
     tau = Y[:, 7] if st.warping else Y[:, 5]
-    warnings = []
     if not np.all(np.isfinite(Y)):
-        from ..errors import NumericalError
-
         raise NumericalError("static response: the linear solve produced non-finite values",
                              {"Qn": Q})
     qinf = dynamic_pressure_from_Qn(problem, Q)[1] if problem.wing.dimensional else None
@@ -159,8 +154,4 @@ def static_response(problem: Problem, *, Qn: float | None = None,
         alpha_eff=alpha0 + Y @ r.ravel(),
         bending_moment=Y[:, 2] * EI / l, shear_force=Y[:, 3] * EI / l**2, torque=tau * GJ / l,
         error_estimate=err, lift_slope=float(kd["a"]), dynamic_pressure_Pa=qinf,
-        warnings=tuple(warnings))
-
-
-def degrees(x):
-    return np.asarray(x) * 180.0 / math.pi
+        warnings=())

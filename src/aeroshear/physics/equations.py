@@ -33,7 +33,6 @@ Everything here works on floats and on CasADi SX/MX scalars.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import casadi as ca
@@ -105,12 +104,7 @@ class Structure:
         return common + sec + flow
 
 
-def state_names(structure: Structure) -> tuple[str, ...]:
-    if structure.warping:
-        return ("H", "P", "m", "q", "theta", "S", "b", "tau")
-    return ("H", "P", "m", "q", "theta", "tau")
-
-
+#: Names of the states, by number of states (see the module docstring).
 STATE_NAMES = {8: ("H", "P", "m", "q", "theta", "S", "b", "tau"),
                6: ("H", "P", "m", "q", "theta", "tau")}
 
@@ -254,7 +248,3 @@ def alpha_eff_row(structure: Structure, k: dict):
     r[0, 1] = k["tan_sweep"]
     r[0, 3] = -k["tan_sweep"] * k["sigma"]
     return r
-
-
-def degrees(x: float) -> float:
-    return x * 180.0 / math.pi
