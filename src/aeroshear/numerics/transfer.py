@@ -32,8 +32,12 @@ __all__ = ["segments", "shooting_matrix", "scaled_determinant", "divergence_root
 
 
 def segments(A: np.ndarray, max_growth: float = 3.0) -> int:
-    """Number of segments so that each grows by at most ``e^max_growth``."""
-    rate = float(np.max(np.abs(np.linalg.eigvals(A).real)))
+    """Number of segments so that each grows by at most ``e^max_growth``.
+
+    Only growing modes (Re λ > 0) limit the segment length: decaying modes make
+    the segment transfer matrix small, not ill-conditioned.
+    """
+    rate = float(np.max(np.linalg.eigvals(A).real.clip(min=0.0)))
     return max(1, math.ceil(rate / max_growth))
 
 
