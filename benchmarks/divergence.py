@@ -20,10 +20,13 @@ method's own solution of the previous case (the "warm start").
 Methods (each does its complete work per solve; nothing but the warm start is
 carried from one case to the next):
 
-(a)  aeroshear, warm graph: the cached ``collocation(structure, N).divergence_solver``
-     (bordered Newton, ``casadi.rootfinder``, N = 20, the default) from the previous case's
-     ``[Y; Qn]``; the normalization vector is ``c = Y_prev / |Y_prev|^2``.  Timed:
-     design parameters -> coefficients (CasADi) -> rootfinder call -> Qn.
+(a)  aeroshear, warm graph: the cached ``collocation(structure, N).divergence_fn``
+     (N = 20, the default): the structural operator L0 factorized once, the
+     eigenproblem condensed to the aerodynamic rows (w = Qn K w, K = C L0^-1 P),
+     bordered Newton (``casadi.rootfinder``) on it from the previous case's
+     ``[w; Qn]``, normalization ``c = w_prev / |w_prev|^2``, and the full
+     eigenvector Y = Qn L0^-1 P w.  Timed: design parameters -> coefficients
+     (CasADi) -> graph call -> Qn.
 (a') the full analysis ``aeroshear.analyses.divergence.divergence(problem)``:
      eigenvalue guess + bordered Newton + second-mesh error estimate + mode shape
      (no warm start; it needs none).
@@ -168,12 +171,12 @@ def reference_Qn(problem: Problem, guess: float) -> float:
 # ======================================================================================
 
 class WarmGraph:
-    """(a) cached bordered-Newton rootfinder from the previous case's [Y; Qn]."""
+    """(a) cached bordered-Newton graph from the previous case's [w; Qn]."""
 
     def __init__(self, nodes: int = NODES):
         self.nodes = nodes
         self.name = "(a) aeroshear warm graph" + ("" if nodes == NODES else f", N = {nodes}")
-        self.note = f"casadi rootfinder (bordered Newton), N = {nodes}, warm start" + \
+        self.note = f"casadi rootfinder (condensed bordered Newton), N = {nodes}, warm start" + \
             ("" if nodes == NODES else "; supplementary, not used for the targets")
 
     def seed(self, problem: Problem):
@@ -183,21 +186,28 @@ class WarmGraph:
         Q = divergence(problem).roots[0].Qn
         L0, L1, _ = coll.operators(k)
         Y = np.linalg.svd(L0 - Q * L1)[2][-1]              # right singular vector of sigma_min
-        return self.solve(problem, (Y / np.max(np.abs(Y)), Q))[1]
+        w = coll.loads(k, Y)
+        return self.solve(problem, (w / np.max(np.abs(w)), Q))[1]
 
     def solve(self, problem: Problem, state):
-        Y0, Q0 = state
+        w0, Q0 = self._prev = state                               # kept for work()
         coll = collocation(structure_of(problem), self.nodes)     # cached graph
         k = coll.coeff_fn(np.array(list(design_parameters(problem).values())))
-        c = Y0 / np.dot(Y0, Y0)                                   # c^T Y0 = 1
-        x = coll.divergence_solver(np.append(Y0, Q0), np.concatenate([k.full().ravel(), c]))
-        x = x.full().ravel()
-        return float(x[-1]), (x[:-1], float(x[-1]))
+        c = w0 / np.dot(w0, w0)                                   # c^T w0 = 1
+        Q, _, w = coll.divergence_fn(k, np.append(w0, Q0), c)
+        return float(Q), (w.full().ravel(), float(Q))
 
     def work(self, problem: Problem) -> dict:
-        """Newton iterations of the last solve (read after the clock stopped)."""
+        """Newton iterations of the last solve, replayed untimed on the rootfinder."""
+        return {"Newton it.": self.iterations(problem, *self._prev)}
+
+    def iterations(self, problem: Problem, w0, Q0) -> int:
         coll = collocation(structure_of(problem), self.nodes)
-        return {"Newton it.": coll.divergence_solver.stats()["iter_count"]}
+        k = coll.coeff_fn(np.array(list(design_parameters(problem).values())))
+        K, _ = coll.condense_fn(k)
+        coll.divergence_solver(np.append(w0, Q0), np.concatenate([K.full().ravel(order="F"),
+                                                                   w0 / np.dot(w0, w0)]))
+        return coll.divergence_solver.stats()["iter_count"]
 
 
 class FullAnalysis:
@@ -340,8 +350,11 @@ class ScipyBVP:
 
     def seed(self, problem: Problem):
         """From the collocation mode interpolated to 41 points (untimed)."""
-        Y, Q = WarmGraph().seed(problem)
         coll = collocation(structure_of(problem), NODES)
+        k = coll.coeff_fn(np.array(list(design_parameters(problem).values()))).full().ravel()
+        Q = divergence(problem).roots[0].Qn
+        L0, L1, _ = coll.operators(k)
+        Y = np.linalg.svd(L0 - Q * L1)[2][-1]              # right singular vector of sigma_min
         x = np.linspace(0.0, 1.0, 41)
         y = (barycentric_matrix(coll.eta, x) @ Y.reshape(NODES + 1, coll.n, order="F")).T
         y = y / y[4, -1]                         # theta(1) = 1

@@ -185,15 +185,19 @@ def _newton(coll, k: np.ndarray, Y0: np.ndarray, Q0: float):
         L0, L1, _ = coll.operators(k)
         Q, Y, _ = bordered_newton(L0, L1, Y0, float(np.real(Q0)), c)
         return Q, Y, float(np.max(np.abs((L0 - Q * L1) @ Y)))
-    x0 = np.concatenate([Y0, [float(np.real(Q0))]])
+    w0 = coll.loads(k, Y0)
+    w0 = w0 / np.max(np.abs(w0))
+    x0 = np.concatenate([w0, [float(np.real(Q0))]])
     try:
-        x = np.array(coll.divergence_solver(x0, np.concatenate([k, c]))).ravel()
+        Q, Y, _ = coll.divergence_fn(k, x0, w0 / np.dot(w0, w0))
     except RuntimeError as exc:
         raise NumericalError("divergence: Newton on the bordered system did not converge",
                              {"initial_Qn": float(np.real(Q0)), "nodes": coll.N,
                               "casadi": str(exc).splitlines()[-1][:200]}) from None
-    res = np.array(coll.residual_fn(x[:-1], x[-1], k)).ravel()
-    return float(x[-1]), x[:-1], float(np.max(np.abs(res)))
+    Q, Y = float(Q), np.array(Y).ravel()
+    Y = Y / np.max(np.abs(Y))
+    res = np.array(coll.residual_fn(Y, Q, k)).ravel()
+    return Q, Y, float(np.max(np.abs(res)))
 
 
 def _interp_Y(eta_from: np.ndarray, eta_to: np.ndarray, n: int, Y: np.ndarray) -> np.ndarray:
@@ -378,12 +382,11 @@ def _collocation_divergence(problem, st, N, p, roots, Qn_max, eta_out) -> Diverg
 @lru_cache(maxsize=32)
 def _sensitivity_fn(structure: Structure, N: int) -> ca.Function:
     coll = collocation(structure, N)
+    m = len(coll.rows)
     p = ca.MX.sym("p", len(structure.parameter_names))
-    x0 = ca.MX.sym("x0", coll.size + 1)
-    c = ca.MX.sym("c", coll.size)
-    k = coll.coeff_fn(p)
-    x = coll.divergence_solver(x0, ca.vertcat(k, c))
-    Q = x[-1]
+    x0 = ca.MX.sym("x0", m + 1)
+    c = ca.MX.sym("c", m)
+    Q = coll.divergence_fn(coll.coeff_fn(p), x0, c)[0]
     return ca.Function("dQn_dp", [p, x0, c], [Q, ca.jacobian(Q, p)], ["p", "x0", "c"],
                        ["Qn", "dQn_dp"])
 
@@ -412,14 +415,13 @@ def divergence_sensitivities(problem: Problem, root: int = 0) -> dict:
     params = design_parameters(problem)
     p = np.array(list(params.values()))
     k = np.array(coll.coeff_fn(p)).ravel()
-    # re-seed from the eigen solution on the fine mesh for a warm start
+    # warm start from the eigen solution of this mesh
     eig = _eigen_roots(coll, k, res.Qn_max)
     q0 = res.roots[root].Qn
     qv = min(eig, key=lambda t: abs(t[0] - q0))
-    Y0 = np.real(qv[1])
-    Y0 = Y0 / np.max(np.abs(Y0))
-    c = Y0 / np.dot(Y0, Y0)
-    Q, J = _sensitivity_fn(st, N)(p, np.concatenate([Y0, [q0]]), c)
+    w0 = coll.loads(k, np.real(qv[1]))
+    w0 = w0 / np.max(np.abs(w0))
+    Q, J = _sensitivity_fn(st, N)(p, np.concatenate([w0, [q0]]), w0 / np.dot(w0, w0))
     grad = dict(zip(params, np.array(J).ravel().tolist()))
     out = {"Qn": float(Q), "dQn_dp": grad}
     if problem.wing.dimensional:

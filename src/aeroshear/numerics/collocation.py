@@ -26,7 +26,7 @@ import numpy as np
 
 from ..physics.equations import Structure, coefficients, system_matrices, alpha_eff_row
 
-__all__ = ["chebyshev", "Collocation", "collocation", "barycentric_matrix"]
+__all__ = ["chebyshev", "Collocation", "collocation", "barycentric_matrix", "aero_rows"]
 
 
 def chebyshev(N: int) -> tuple[np.ndarray, np.ndarray]:
@@ -97,9 +97,18 @@ class Collocation:
         k → (A0, A1, g1, r) with r the α_eff row (eq 2.69).
     residual_fn : casadi.Function
         (Y, Qn, k) → homogeneous residual L(Qn) Y (vector, size n (N+1)).
+    divergence_fn : casadi.Function
+        (k, x0 = [w0; Qn0], c) → (Qn, Y, w): bordered Newton (``casadi.rootfinder``)
+        on the condensed eigenproblem ``w = Qn K(k) w, cᵀw = 1`` with
+        ``K = C L0⁻¹ P`` (aerodynamic rows only), and the full eigenvector
+        ``Y = Qn L0⁻¹ P w``.  Differentiable in k (implicit function theorem).
+    rows : ndarray
+        The rows of the collocated operator that carry aerodynamic loads (q and τ
+        interior rows), see :func:`aero_rows`.
+    condense_fn : casadi.Function
+        k → (K, Z): condensed operator ``K = C L0⁻¹ P`` and ``Z = L0⁻¹ P``.
     divergence_solver : casadi.Function
-        rootfinder: unknowns x = [Y; Qn], parameters [k; c] for the bordered
-        system ``L(Qn) Y = 0, cᵀY = 1``.
+        The rootfinder inside ``divergence_fn``: x = [w; Qn], p = [vec(K); c].
     static_fn : casadi.Function
         (Qn, k) → Y solving ``L(Qn) Y = Qn F``.
     """
@@ -111,8 +120,11 @@ class Collocation:
     coeff_fn: ca.Function
     matrices_fn: ca.Function
     residual_fn: ca.Function
-    divergence_solver: ca.Function
+    divergence_fn: ca.Function
     static_fn: ca.Function
+    rows: np.ndarray
+    condense_fn: ca.Function
+    divergence_solver: ca.Function
 
     @property
     def n(self) -> int:
@@ -127,10 +139,39 @@ class Collocation:
         """(interior mask, boundary mask) of shape (N+1, n)."""
         return _masks(self.structure, self.N)
 
+    def loads(self, k: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        """Condensed variable ``w = C Y`` (aerodynamic rows of ``L1 Y``) of a collocation vector."""
+        A1 = np.array(self.matrices_fn(k)[1])
+        Ym = np.asarray(Y).reshape(self.N + 1, self.n, order="F")
+        LY = Ym @ A1.T                                  # (A1 y)(η_j) at every node
+        return LY.reshape(-1, order="F")[self.rows]
+
     def operators(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Numeric ``L0, L1, F`` with ``(L0 - Qn L1) vec(Y) = Qn F`` (column-major vec)."""
         A0, A1, g1, _ = (np.array(v) for v in self.matrices_fn(k))
         return _assemble(self.structure, self.N, self.D, A0, A1, g1)
+
+
+def aero_rows(structure: Structure, N: int) -> np.ndarray:
+    """Rows of the collocated operator where the aerodynamic operator L1 can be nonzero.
+
+    The loads enter the equations of the shear force q and the torque τ (eqs
+    2.56-2.57); their boundary rows (tip, η = 1) hold boundary conditions.
+    """
+    tau = 7 if structure.warping else 5
+    return np.array([i * (N + 1) + j for i in (3, tau) for j in range(N)])
+
+
+def _row_masks(structure: Structure, N: int) -> tuple[ca.DM, ca.DM]:
+    """Structurally sparse diagonal selectors of the interior rows and the BC rows."""
+    interior, bc = _masks(structure, N)
+    size = structure.n_states * (N + 1)
+
+    def selector(mask):
+        idx = [int(i) for i in np.flatnonzero(mask.reshape(-1, order="F"))]
+        return ca.DM(ca.Sparsity.triplet(size, size, idx, idx), 1.0)
+
+    return selector(interior), selector(bc)
 
 
 def _masks(structure: Structure, N: int):
@@ -197,26 +238,52 @@ def collocation(structure: Structure, N: int) -> Collocation:
     res = ca.vec(R)
     residual_fn = ca.Function("residual", [Ysym, Q, k], [res], ["Y", "Qn", "k"], ["r"])
 
-    # --- bordered divergence system  L(Qn) Y = 0,  cᵀ Y = 1
-    cvec = ca.SX.sym("c", n * (N + 1))
-    x = ca.vertcat(Ysym, Q)
-    gx = ca.vertcat(res, ca.dot(cvec, Ysym) - 1.0)
-    g_fn = ca.Function("bordered", [x, ca.vertcat(k, cvec)], [gx])
-    opts = {"abstol": 1e-11, "abstolStep": 1e-13, "max_iter": 30, "linear_solver": "csparse",
+    # --- condensed bordered divergence system.
+    # L(Qn) = L0 - Qn L1 with L1 = P C nonzero only on the m interior rows of q and τ
+    # (the aerodynamic loads).  With w = C Y, L0 Y = Qn P w gives Y = Qn Z w,
+    # Z = L0⁻¹ P, and the eigenproblem condenses exactly to  w = Qn K w,  K = C Z
+    # (m = 2N unknowns instead of n (N + 1)).  Newton (rootfinder) runs on the
+    # bordered condensed system  [w - Qn K w = 0, cᵀ w = 1]; L0 is factorized once
+    # per solve, inside the graph, so derivatives with respect to k stay exact.
+    rows = aero_rows(structure, N)
+    m = len(rows)
+    Pm = np.zeros((n * (N + 1), m))
+    Pm[rows, np.arange(m)] = 1.0
+    M_int, M_bc = _row_masks(structure, N)
+    In = ca.DM.eye(N + 1)
+    kr = ca.MX.sym("k", len(COEFFICIENTS))
+    A0r, A1r, _, _ = matrices_fn(kr)
+    L0 = ca.mtimes(M_int, ca.kron(ca.DM.eye(n), Dm) - ca.kron(A0r, In)) + M_bc
+    Cm = ca.kron(A1r, In)[rows, :]
+    Zr = ca.solve(L0, ca.DM(Pm), "csparse", {})
+    Kr = ca.mtimes(Cm, Zr)
+    condense_fn = ca.Function("condense", [kr], [Kr, Zr], ["k"], ["K", "Z"])
+
+    wq = ca.SX.sym("x", m + 1)
+    Ks = ca.SX.sym("K", m, m)
+    cw = ca.SX.sym("c", m)
+    gx = ca.vertcat(wq[:m] - wq[m] * ca.mtimes(Ks, wq[:m]), ca.dot(cw, wq[:m]) - 1.0)
+    g_fn = ca.Function("bordered", [wq, ca.vertcat(ca.vec(Ks), cw)], [gx])
+    opts = {"abstol": 1e-12, "abstolStep": 1e-14, "max_iter": 30, "linear_solver": "csparse",
             "error_on_fail": True}
     divergence_solver = ca.rootfinder("divergence", "newton", g_fn, opts)
+
+    x0 = ca.MX.sym("x0", m + 1)
+    c0 = ca.MX.sym("c", m)
+    Kd, Zd = condense_fn(kr)
+    xs = divergence_solver(x0, ca.vertcat(ca.vec(Kd), c0))
+    Yd = xs[m] * ca.mtimes(Zd, xs[:m])
+    divergence_fn = ca.Function("divergence", [kr, x0, c0], [xs[m], Yd, xs[:m]],
+                                ["k", "x0", "c"], ["Qn", "Y", "w"])
 
     # --- static response  L(Qn) Y = Qn F  (dense assembled operator; linear solve)
     Qs = ca.MX.sym("Qn")
     ks = ca.MX.sym("k", len(COEFFICIENTS))
     A0s, A1s, g1s, _ = matrices_fn(ks)
-    In = ca.DM.eye(N + 1)
-    w_int = ca.DM(interior.reshape(-1, order="F"))
-    w_bc = ca.DM(bc.reshape(-1, order="F"))
     Lfull = ca.kron(ca.DM.eye(n), Dm) - ca.kron(A0s + Qs * A1s, In)
-    Lfull = ca.diag(w_int) @ Lfull + ca.diag(w_bc)
-    F = w_int * ca.kron(g1s, ca.DM.ones(N + 1, 1))
-    Ystat = ca.solve(Lfull, Qs * F, "lapacklu", {})
+    Lfull = ca.mtimes(M_int, Lfull) + M_bc
+    F = ca.mtimes(M_int, ca.kron(g1s, ca.DM.ones(N + 1, 1)))
+    Ystat = ca.solve(Lfull, Qs * F, "csparse", {})
     static_fn = ca.Function("static", [Qs, ks], [Ystat], ["Qn", "k"], ["Y"])
     return Collocation(structure, N, eta, D, coeff_fn, matrices_fn, residual_fn,
-                       divergence_solver, static_fn)
+                       divergence_fn, static_fn, rows, condense_fn, divergence_solver)

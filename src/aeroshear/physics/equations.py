@@ -209,9 +209,10 @@ def system_matrices(structure: Structure, k: dict):
         Forcing per unit Qn from α0 and cm_ac (eqs 2.56-2.57).
     """
     n = structure.n_states
-    A0 = ca.SX.zeros(n, n)
-    A1 = ca.SX.zeros(n, n)
-    g1 = ca.SX.zeros(n, 1)
+    # structurally sparse (ca.SX(n, n)), so that graphs built on them keep the sparsity
+    A0 = ca.SX(n, n)
+    A1 = ca.SX(n, n)
+    g1 = ca.SX(n, 1)
     sig, phi, kap2, gam = k["sigma"], k["phi"], k["kappa2"], k["gamma"]
     a, tn, eps = k["a"], k["tan_sweep"], k["eps"]
     H, P, m, q, th = 0, 1, 2, 3, 4
@@ -243,7 +244,7 @@ def system_matrices(structure: Structure, k: dict):
 def alpha_eff_row(structure: Structure, k: dict):
     """Row vector r with ``α_eff - α0 = r · y`` (eq 2.69), as casadi SX (1 × n)."""
     n = structure.n_states
-    r = ca.SX.zeros(1, n)
+    r = ca.SX(1, n)
     r[0, 4] = 1.0
     r[0, 1] = k["tan_sweep"]
     r[0, 3] = -k["tan_sweep"] * k["sigma"]
