@@ -60,6 +60,10 @@ BAD = [
      "[structure]\nmodel = \"beam\"\nEI = 1.0\nGJ = 1.0\n", ["wing.semi_span", "20 kg"]),
     ("[wing]\naspect_ratio = 8\nthickness_ratio = 0.1\nsweep = \"0 deg\"\nelastic_offset = 0.1\n"
      "[aero]\ncompressible = true\n[flow]\nmach = 1.05\n", ["flow.mach", "transonic"]),
+    ("[wing]\nsemi_span = 1000.0\nchord = 1.0\nsweep = 0.0\nelastic_offset = 0.1\n"
+     "[structure]\nmodel = \"beam\"\nEI = 1.0\nGJ = 1.0\n", ["wing.semi_span", "aspect ratio"]),
+    ("[wing]\naspect_ratio = 8\nthickness_ratio = 1e-120\nsweep = 0.0\nelastic_offset = 0.1\n",
+     ["thickness_ratio", "0.001"]),
     ("this is = not [toml", ["bad.toml"]),
 ]
 

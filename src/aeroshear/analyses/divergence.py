@@ -23,6 +23,7 @@ from functools import lru_cache
 
 import casadi as ca
 import numpy as np
+from scipy.linalg import lu_factor, lu_solve
 
 from ..errors import NumericalError
 from ..model import Problem
@@ -117,9 +118,7 @@ def _eigen_roots(coll: Collocation, k: np.ndarray, Qn_max: float):
     L0, L1, _ = coll.operators(k)
     rows = np.flatnonzero(np.any(L1 != 0.0, axis=1))
     C = L1[rows, :]
-    lu = _lu(L0)
-    from scipy.linalg import lu_solve
-
+    lu = lu_factor(L0)
     P = np.zeros((L0.shape[0], len(rows)))
     P[rows, np.arange(len(rows))] = 1.0
     Z = lu_solve(lu, P)                      # L0^-1 P
@@ -136,12 +135,6 @@ def _eigen_roots(coll: Collocation, k: np.ndarray, Qn_max: float):
     return out
 
 
-def _lu(A):
-    from scipy.linalg import lu_factor
-
-    return lu_factor(A)
-
-
 def _inverse_iteration(L0: np.ndarray, L1: np.ndarray, q0: float, v: np.ndarray,
                        steps: int = 2) -> np.ndarray:
     """Clean an eigenvector guess by shifted inverse iteration ``(L0 - σ L1) x = L1 v``.
@@ -150,15 +143,12 @@ def _inverse_iteration(L0: np.ndarray, L1: np.ndarray, q0: float, v: np.ndarray,
     cluster of near-zero eigenvalues (e.g. nearly decoupled bending at tiny
     sweep); two steps with σ just off the eigenvalue make the guess accurate.
     """
-    from scipy.linalg import lu_factor, lu_solve
-
     sigma = q0 * (1.0 + 1e-9) + 1e-12
     lu = lu_factor(L0 - sigma * L1)
     x = np.real(v)
-    if not np.any(x):
-        x = np.ones_like(x)
     for _ in range(steps):
-        x = lu_solve(lu, L1 @ x)
+        b = L1 @ x
+        x = lu_solve(lu, b if np.any(b) else np.ones_like(x))
         x = x / np.max(np.abs(x))
     return x
 
