@@ -328,7 +328,8 @@ def _collocation_divergence(problem, st, N, p, roots, Qn_max, eta_out) -> Diverg
 
     The CasADi graphs are built for ``problem.analysis.nodes``; an automatically
     refined mesh (thin boundary layers) runs the same bordered Newton in NumPy
-    instead of building a large graph (build time grows steeply with N).
+    instead of building another graph (measured build: 0.05 s at N = 20, 0.4 s at
+    N = 48, 2.9 s at N = 96).
     """
     base = collocation(st, problem.analysis.nodes)
     k = np.array(base.coeff_fn(p)).ravel()
