@@ -30,7 +30,8 @@ from ..model import Problem
 from ..numerics.bordered import bordered_newton
 from ..numerics.collocation import Collocation, _assemble, barycentric_matrix, chebyshev, collocation
 from ..numerics import transfer
-from ..physics.equations import Structure, design_parameters, section_stiffness, structure_of
+from ..physics.equations import (COEFFICIENTS, Structure, design_parameters, section_stiffness,
+                                 structure_of)
 
 __all__ = ["DivergenceRoot", "DivergenceResult", "divergence", "divergence_sensitivities",
            "fine_nodes", "dynamic_pressure_from_Qn", "Qn_from_dynamic_pressure"]
@@ -113,9 +114,12 @@ def Qn_from_dynamic_pressure(problem: Problem, q_inf: float) -> float:
     return q_inf * math.cos(w.sweep) ** 2 * w.chord * w.semi_span**3 / EI
 
 
-def _eigen_roots(coll: Collocation, k: np.ndarray, Qn_max: float):
-    """All finite eigenvalues Qn of ``L0 v = Qn L1 v`` (reduced), with eigenvectors."""
-    L0, L1, _ = coll.operators(k)
+def _eigen_roots(coll: Collocation, k: np.ndarray, Qn_max: float, operators=None):
+    """All finite eigenvalues Qn of ``L0 v = Qn L1 v`` (reduced), with eigenvectors.
+
+    ``operators`` = (L0, L1) if already assembled.
+    """
+    L0, L1 = operators if operators is not None else coll.operators(k)[:2]
     rows = np.flatnonzero(np.any(L1 != 0.0, axis=1))
     C = L1[rows, :]
     lu = lu_factor(L0)
@@ -216,16 +220,13 @@ def _dimensional(problem: Problem, Qn: float) -> dict:
 
 
 def _mode(eta: np.ndarray, k: np.ndarray, n: int, Y: np.ndarray, eta_out: np.ndarray) -> dict:
-    B = barycentric_matrix(eta, eta_out)
-    Ym = B @ Y.reshape(len(eta), n, order="F")
-    c_over_l = float(k[5])
-    h_over_c = Ym[:, 0] / c_over_l
+    """Mode shape at ``eta_out``: h/c and θ scaled so the largest |value| is +1."""
+    Ym = barycentric_matrix(eta, eta_out) @ Y.reshape(len(eta), n, order="F")
+    h_over_c = Ym[:, 0] / float(k[COEFFICIENTS.index("c_over_l")])   # h/c = (h/l) / (c/l)
     theta = Ym[:, 4]
-    s = max(np.max(np.abs(theta)), np.max(np.abs(h_over_c)))
-    i = int(np.argmax(np.abs(theta))) if np.max(np.abs(theta)) >= np.max(np.abs(h_over_c)) \
-        else int(np.argmax(np.abs(h_over_c)))
-    sign = np.sign(theta[i] if np.max(np.abs(theta)) >= np.max(np.abs(h_over_c)) else h_over_c[i])
-    return {"eta": eta_out, "h_over_c": h_over_c * sign / s, "theta": theta * sign / s}
+    both = np.concatenate([theta, h_over_c])
+    peak = both[np.argmax(np.abs(both))]
+    return {"eta": eta_out, "h_over_c": h_over_c / peak, "theta": theta / peak}
 
 
 def divergence(problem: Problem, *, backend: str | None = None, roots: int | None = None,
@@ -334,7 +335,8 @@ def _collocation_divergence(problem, st, N, p, roots, Qn_max, eta_out) -> Diverg
     base = collocation(st, problem.analysis.nodes)
     k = np.array(base.coeff_fn(p)).ravel()
     coll = base if N == base.N else _NumpyMesh(base, k, N)
-    eig = _eigen_roots(coll, k, Qn_max)
+    L0, L1, _ = coll.operators(k)
+    eig = _eigen_roots(coll, k, Qn_max, (L0, L1))
     real_pos = sorted([(q.real, v) for q, v in eig
                        if abs(q.imag) <= 1e-7 * abs(q) and 0.0 < q.real <= Qn_max],
                       key=lambda t: t[0])
@@ -344,7 +346,6 @@ def _collocation_divergence(problem, st, N, p, roots, Qn_max, eta_out) -> Diverg
     eta_f, _ = chebyshev(Nf)
     L0f, L1f, _ = _assemble_for(coll, k, Nf)
     out = []
-    L0, L1, _ = coll.operators(k)
     for q0, v in real_pos[:roots]:
         v = _inverse_iteration(L0, L1, q0, v)
         Qc, Yc, res = _newton(coll, k, v, q0)
