@@ -3,12 +3,13 @@
 Collocation backend (default):
 
 1. all roots at once from the generalized eigenvalue problem ``L0 v = Qn L1 v``
-   of the collocated operator, reduced to the rows where the aerodynamic
-   operator ``L1`` is nonzero (a small standard eigenproblem of size
-   ``2 (N+1)``);
-2. each root refined by Newton on the bordered system ``L(Qn) Y = 0, cᵀY = 1``
-   (``casadi.rootfinder``) on two meshes, N and a finer one; the difference is
-   the error estimate that every reported root carries;
+   of the collocated operator, condensed to the 2N rows where the aerodynamic
+   operator ``L1`` is nonzero (``K w = w / Qn``, ``K = C L0⁻¹ P``);
+2. each root refined by Newton (``casadi.rootfinder``) on the bordered
+   condensed system ``w = Qn K w, cᵀw = 1``, then checked on a finer mesh
+   (NumPy bordered Newton); the difference, the last Newton step and a
+   roundoff floor make the error estimate that every reported root carries;
+   where the estimate is too large the mesh is refined automatically;
 3. exact sensitivities dQn_D/dp through the implicit function theorem.
 
 The exact backend (transfer matrix) scans a well-scaled characteristic
@@ -28,7 +29,8 @@ from scipy.linalg import lu_factor, lu_solve
 from ..errors import NumericalError
 from ..model import Problem
 from ..numerics.bordered import bordered_newton
-from ..numerics.collocation import Collocation, _assemble, barycentric_matrix, chebyshev, collocation
+from ..numerics.collocation import (Collocation, _assemble, barycentric_matrix, chebyshev,
+                                    collocation, condense_numpy)
 from ..numerics import transfer
 from ..physics.equations import (COEFFICIENTS, Structure, design_parameters, section_stiffness,
                                  structure_of)
@@ -51,8 +53,9 @@ class DivergenceRoot:
     Qn : float
         Normalized dynamic pressure qn c l³/EI at divergence [-] (Table A.2 for plates).
     error_estimate : float
-        Estimated absolute error of Qn [-]: |Qn(N) - Qn(N_fine)| for collocation,
-        the Brent bracket for the exact backend.
+        Estimated absolute error of Qn [-]: for collocation the largest of
+        |Qn(N) - Qn(N_fine)|, the last Newton step on the fine mesh and
+        64 ulp |Qn|; for the exact backend the Brent tolerance.
     residual : float
         Max-norm of the Newton residual at the solution (collocation) [-].
     normal_dynamic_pressure_Pa : float or None
@@ -95,48 +98,34 @@ class DivergenceResult:
         return bool(self.roots)
 
 
+def _pressure_scale(problem: Problem) -> float:
+    """q_ref = EI / (c l³) [Pa], so that qn = Qn q_ref (Qn = qn c l³ / EI, Table A.2)."""
+    EI = float(section_stiffness(structure_of(problem), design_parameters(problem)).EI)
+    return EI / (problem.wing.chord * problem.wing.semi_span**3)
+
+
 def dynamic_pressure_from_Qn(problem: Problem, Qn: float) -> tuple[float, float]:
     """(qn, q∞) [Pa] from Qn = qn c l³ / EI; q∞ = qn / cos²Λ (Table A.1)."""
-    st = structure_of(problem)
-    p = design_parameters(problem)
-    EI = float(section_stiffness(st, p).EI)
-    w = problem.wing
-    qn = Qn * EI / (w.chord * w.semi_span**3)
-    return qn, qn / math.cos(w.sweep) ** 2
+    qn = Qn * _pressure_scale(problem)
+    return qn, qn / math.cos(problem.wing.sweep) ** 2
 
 
 def Qn_from_dynamic_pressure(problem: Problem, q_inf: float) -> float:
     """Qn = qn c l³ / EI with qn = q∞ cos²Λ."""
-    st = structure_of(problem)
-    p = design_parameters(problem)
-    EI = float(section_stiffness(st, p).EI)
-    w = problem.wing
-    return q_inf * math.cos(w.sweep) ** 2 * w.chord * w.semi_span**3 / EI
+    return q_inf * math.cos(problem.wing.sweep) ** 2 / _pressure_scale(problem)
 
 
-def _eigen_roots(coll: Collocation, k: np.ndarray, Qn_max: float, operators=None):
-    """All finite eigenvalues Qn of ``L0 v = Qn L1 v`` (reduced), with eigenvectors.
+def _eigen_roots(coll, k: np.ndarray, Qn_max: float):
+    """All finite eigenvalues Qn of ``L0 v = Qn L1 v``, with eigenvectors.
 
-    ``operators`` = (L0, L1) if already assembled.
+    Solved as the condensed standard eigenproblem ``K w = (1/Qn) w`` of the
+    aerodynamic rows (``coll.condense``), with ``v = Z w``.
     """
-    L0, L1 = operators if operators is not None else coll.operators(k)[:2]
-    rows = np.flatnonzero(np.any(L1 != 0.0, axis=1))
-    C = L1[rows, :]
-    lu = lu_factor(L0)
-    P = np.zeros((L0.shape[0], len(rows)))
-    P[rows, np.arange(len(rows))] = 1.0
-    Z = lu_solve(lu, P)                      # L0^-1 P
-    K = C @ Z
+    K, Z = coll.condense(k)
     mu, W = np.linalg.eig(K)
-    out = []
     scale = np.max(np.abs(mu)) if mu.size else 0.0
-    for j in range(len(mu)):
-        if abs(mu[j]) <= 1e-13 * max(scale, 1e-300):
-            continue
-        q = 1.0 / mu[j]
-        v = Z @ W[:, j]
-        out.append((q, v))
-    return out
+    return [(1.0 / mu[j], Z @ W[:, j]) for j in range(len(mu))
+            if abs(mu[j]) > 1e-13 * max(scale, 1e-300)]
 
 
 def _inverse_iteration(L0: np.ndarray, L1: np.ndarray, q0: float, v: np.ndarray,
@@ -168,6 +157,9 @@ class _NumpyMesh:
 
     def operators(self, k):
         return self._ops
+
+    def condense(self, k):
+        return condense_numpy(self.structure, self.N, *self._ops[:2])
 
 
 def _newton(coll, k: np.ndarray, Y0: np.ndarray, Q0: float):
@@ -336,7 +328,7 @@ def _collocation_divergence(problem, st, N, p, roots, Qn_max, eta_out) -> Diverg
     k = np.array(base.coeff_fn(p)).ravel()
     coll = base if N == base.N else _NumpyMesh(base, k, N)
     L0, L1, _ = coll.operators(k)
-    eig = _eigen_roots(coll, k, Qn_max, (L0, L1))
+    eig = _eigen_roots(coll, k, Qn_max)
     real_pos = sorted([(q.real, v) for q, v in eig
                        if abs(q.imag) <= 1e-7 * abs(q) and 0.0 < q.real <= Qn_max],
                       key=lambda t: t[0])

@@ -24,9 +24,11 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..physics.equations import Structure, coefficients, system_matrices, alpha_eff_row
+from ..physics.equations import (COEFFICIENTS, Structure, alpha_eff_row, coefficients,
+                                 system_matrices)
 
-__all__ = ["chebyshev", "Collocation", "collocation", "barycentric_matrix", "aero_rows"]
+__all__ = ["chebyshev", "Collocation", "collocation", "barycentric_matrix", "aero_rows",
+           "condense_numpy"]
 
 
 def chebyshev(N: int) -> tuple[np.ndarray, np.ndarray]:
@@ -130,14 +132,10 @@ class Collocation:
     def n(self) -> int:
         return self.structure.n_states
 
-    @property
-    def size(self) -> int:
-        """Number of collocation unknowns n (N + 1)."""
-        return self.n * (self.N + 1)
-
-    def masks(self) -> tuple[np.ndarray, np.ndarray]:
-        """(interior mask, boundary mask) of shape (N+1, n)."""
-        return _masks(self.structure, self.N)
+    def condense(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Numeric ``(K, Z)`` of the condensed eigenproblem (``condense_fn``)."""
+        K, Z = self.condense_fn(k)
+        return np.array(K), np.array(Z)
 
     def loads(self, k: np.ndarray, Y: np.ndarray) -> np.ndarray:
         """Condensed variable ``w = C Y`` (aerodynamic rows of ``L1 Y``) of a collocation vector."""
@@ -160,6 +158,21 @@ def aero_rows(structure: Structure, N: int) -> np.ndarray:
     """
     tau = 7 if structure.warping else 5
     return np.array([i * (N + 1) + j for i in (3, tau) for j in range(N)])
+
+
+def condense_numpy(structure: Structure, N: int, L0: np.ndarray,
+                   L1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """NumPy twin of ``condense_fn`` for operators assembled by :func:`_assemble`.
+
+    Returns ``K = C L0⁻¹ P`` and ``Z = L0⁻¹ P`` with P selecting :func:`aero_rows`.
+    """
+    from scipy.linalg import lu_factor, lu_solve
+
+    rows = aero_rows(structure, N)
+    P = np.zeros((L0.shape[0], len(rows)))
+    P[rows, np.arange(len(rows))] = 1.0
+    Z = lu_solve(lu_factor(L0), P)
+    return L1[rows, :] @ Z, Z
 
 
 def _row_masks(structure: Structure, N: int) -> tuple[ca.DM, ca.DM]:
@@ -212,8 +225,6 @@ def collocation(structure: Structure, N: int) -> Collocation:
     # --- design parameters -> coefficients (pointwise physics in SX)
     p_sx = ca.SX.sym("p", len(names))
     kdict = coefficients(structure, {nm: p_sx[i] for i, nm in enumerate(names)})
-    from ..physics.equations import COEFFICIENTS
-
     k_sx = ca.vertcat(*[kdict[c] for c in COEFFICIENTS])
     coeff_fn = ca.Function("coefficients", [p_sx], [k_sx], ["p"], ["k"])
     # --- coefficients -> matrices
@@ -226,8 +237,8 @@ def collocation(structure: Structure, N: int) -> Collocation:
     eta, D = chebyshev(N)
     interior, bc = _masks(structure, N)
     Dm = ca.DM(D)
-    # --- homogeneous residual, written in SX: the bordered Newton then runs on an
-    #     explicit sparse Jacobian (measured ~2x faster per solve than MX here)
+    # --- homogeneous residual L(Qn) Y of the full collocated system (SX), used to
+    #     check every Newton solution
     Ysym = ca.SX.sym("Y", n * (N + 1))
     Q = ca.SX.sym("Qn")
     k = ca.SX.sym("k", len(COEFFICIENTS))
@@ -276,7 +287,7 @@ def collocation(structure: Structure, N: int) -> Collocation:
     divergence_fn = ca.Function("divergence", [kr, x0, c0], [xs[m], Yd, xs[:m]],
                                 ["k", "x0", "c"], ["Qn", "Y", "w"])
 
-    # --- static response  L(Qn) Y = Qn F  (dense assembled operator; linear solve)
+    # --- static response  L(Qn) Y = Qn F  (sparse assembled operator; one linear solve)
     Qs = ca.MX.sym("Qn")
     ks = ca.MX.sym("k", len(COEFFICIENTS))
     A0s, A1s, g1s, _ = matrices_fn(ks)
