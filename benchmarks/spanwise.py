@@ -27,10 +27,13 @@ degree 8).
    built inside the timing.
 2. Start point: the converged flutter point (kn0, λ0, f0) of the same wing at air
    density × 1.01 (``flutter()``, untimed).
-3. Warm, aeroshear: ``dynamic_operator(problem)`` (coefficients, sparse assembly,
-   flexibility G by a sparse LU, inertia blocks) and ``newton_flutter(op, kn0, λ0, f0)``
-   (the bordered-matrix Newton in (kn, λ) of ``DynamicOperator.flutter_newton``), timed
-   separately and together; median of ``--reps`` repetitions, GC disabled.
+3. Warm, aeroshear: (a) ``dynamic_operator(problem, reuse_flexibility=False)``
+   (coefficients, sparse assembly, flexibility G by a sparse LU, inertia blocks) and
+   ``newton_flutter(op, kn0, λ0, f0)`` (the bordered-matrix Newton in (kn, λ) of
+   ``DynamicOperator.flutter_newton``), timed separately and together: the cost when the
+   structure is new.  (a') ``dynamic_operator(problem)`` and the same Newton: a new
+   flight condition of a structure already evaluated (here the start point's), whose
+   flexibility is reused.  Median of ``--reps`` repetitions, GC disabled.
 4. Exact: the multi-segment transfer matrix of ``aeroshear.oracles.piecewise`` (matrix
    exponentials per piecewise-constant piece, the stores as jumps of shear force and
    torque), pieces built by ``aeroshear.oracles.spanwise.dynamic_pieces`` (the same
@@ -162,15 +165,30 @@ def main(argv=None) -> int:
           f"k_n0 = {kn0:.9f}, lambda0 = {lam0:.9f}")
 
     # --- 3. warm aeroshear
-    t_op, t_op_min, op = repeat(lambda: dynamic_operator(problem), reps)
+    def rebuilt():
+        return dynamic_operator(problem, reuse_flexibility=False)
+
+    t_op, t_op_min, op = repeat(rebuilt, reps)
     t_nw, t_nw_min, sol = repeat(lambda: newton_flutter(op, kn0, lam0, f0), reps)
-    t_wa, t_wa_min, sol2 = repeat(
-        lambda: newton_flutter(dynamic_operator(problem), kn0, lam0, f0), reps)
+    t_wa, t_wa_min, sol2 = repeat(lambda: newton_flutter(rebuilt(), kn0, lam0, f0), reps)
     kn_c, lam_c = sol2[0], sol2[1]
+    same_structure = bool(np.array_equal(dynamic_operator(perturbed).k, op.k))
+    t_of, t_of_min, _ = repeat(lambda: dynamic_operator(problem), reps)
+    t_wf, t_wf_min, sol3 = repeat(
+        lambda: newton_flutter(dynamic_operator(problem), kn0, lam0, f0), reps)
+    same_point = sol3[0] == kn_c and sol3[1] == lam_c
     print(f"\n3. warm aeroshear (median / min of {reps}):")
-    print(f"   dynamic_operator(problem)            {t_op * 1e3:9.2f} / {t_op_min * 1e3:9.2f} ms")
+    print("   (a) the structure evaluated afresh (a new structure, e.g. a continuation step in a "
+          "ply angle or a store):")
+    print(f"   dynamic_operator(problem, reuse_flexibility=False) "
+          f"{t_op * 1e3:9.2f} / {t_op_min * 1e3:9.2f} ms")
     print(f"   newton_flutter(op, kn0, lam0, f0)    {t_nw * 1e3:9.2f} / {t_nw_min * 1e3:9.2f} ms")
     print(f"   together                             {t_wa * 1e3:9.2f} / {t_wa_min * 1e3:9.2f} ms")
+    print("   (a') a new flight condition of the same structure (the start point's structure: "
+          f"same static coefficients {same_structure}), so the flexibility G is reused:")
+    print(f"   dynamic_operator(problem)            {t_of * 1e3:9.2f} / {t_of_min * 1e3:9.2f} ms")
+    print(f"   together with newton_flutter         {t_wf * 1e3:9.2f} / {t_wf_min * 1e3:9.2f} ms"
+          f"   (the same (kn, lambda) bit for bit: {same_point})")
 
     # --- 4. exact transfer-matrix Newton
     roots, tips = st.root_states, st.tip_states
@@ -256,7 +274,7 @@ def main(argv=None) -> int:
     prof = cProfile.Profile()
     prof.enable()
     for _ in range(5):
-        newton_flutter(dynamic_operator(problem), kn0, lam0, f0)
+        newton_flutter(rebuilt(), kn0, lam0, f0)
     prof.disable()
     buf = io.StringIO()
     pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(8)
@@ -268,8 +286,10 @@ def main(argv=None) -> int:
     # --- targets
     ratio = t_wa / t_xa
     targets = [
-        (f"warm flutter point (dynamic_operator + newton_flutter) <= {TARGET_MS:g} ms",
+        (f"warm flutter point, structure afresh (a) <= {TARGET_MS:g} ms",
          f"{t_wa * 1e3:.1f} ms", t_wa * 1e3 <= TARGET_MS),
+        (f"warm flutter point, new flight condition (a') <= {TARGET_MS:g} ms",
+         f"{t_wf * 1e3:.1f} ms", t_wf * 1e3 <= TARGET_MS),
         (f"collocation warm / exact Newton <= {TARGET_RATIO:g}", f"{ratio:.2f}x",
          ratio <= TARGET_RATIO),
         (f"same (kn, lambda) as the exact Newton within {MATCH_RTOL:g}",
@@ -303,6 +323,10 @@ def main(argv=None) -> int:
           f"| (a) `newton_flutter(op, kn0, λ0, f0)` | {t_nw * 1e3:.2f} | {t_nw_min * 1e3:.2f} | "
           f"{iters} Newton it. |",
           f"| **(a) warm flutter point, together** | **{t_wa * 1e3:.2f}** | {t_wa_min * 1e3:.2f} | |",
+          f"| (a') `dynamic_operator(problem)`, flexibility reused | {t_of * 1e3:.2f} | "
+          f"{t_of_min * 1e3:.2f} | same structure as the start point |",
+          f"| **(a') warm point at a new flight condition, together** | **{t_wf * 1e3:.2f}** | "
+          f"{t_wf_min * 1e3:.2f} | same (kn, λ) bit for bit: {same_point} |",
           f"| (b) `dynamic_pieces(problem)` | {t_pc * 1e3:.2f} | {t_pc_min * 1e3:.2f} | |",
           f"| (b) `piecewise.complex_root` | {t_xn * 1e3:.2f} | {t_xn_min * 1e3:.2f} | "
           f"{it_x} Newton it., {n_det} determinants |",

@@ -54,8 +54,8 @@ def test_spectral_convergence_rate(make_plate):
 
 @pytest.mark.parametrize("name", ["goland_stepped_store", "design_thickness_bspline"])
 def test_multi_domain_graph_operator_equals_the_numeric_assembly(name):
-    """The CasADi graph of a multi-domain operator (built from the triplet pattern) holds
-    exactly the entries of the NumPy assembly, and ``(L0 - Qn L1)`` of the graph equals the
+    """The CasADi graph of a multi-domain operator (built from the triplet pattern) and the
+    sparse assembly hold exactly the entries of the dense NumPy assembly, and ``(L0 - Qn L1)`` of the graph equals the
     assembled one."""
     from pathlib import Path
 
@@ -82,3 +82,12 @@ def test_multi_domain_graph_operator_equals_the_numeric_assembly(name):
     np.testing.assert_array_equal(L1n, L1_)
     np.testing.assert_array_equal(Fn.ravel(), F_)
     np.testing.assert_allclose(Ln, L0 - 0.37 * L1_, rtol=0, atol=1e-15 * np.max(np.abs(L0)))
+    # the sparse (CSC) assembly holds the same entries, and no explicit zeros
+    S0, S1, SF = assemble(st, N, k, sparse=True)
+    np.testing.assert_array_equal(S0.toarray(), L0)
+    np.testing.assert_array_equal(S1.toarray(), L1_)
+    np.testing.assert_array_equal(SF, F_)
+    assert np.all(S0.data != 0) and np.all(S1.data != 0)
+    assert S0.has_sorted_indices and S1.has_sorted_indices
+    again = assemble(st, N, 2.0 * k, sparse=True)[0]      # the cached layout is not altered
+    np.testing.assert_array_equal(again.toarray(), assemble(st, N, 2.0 * k)[0])

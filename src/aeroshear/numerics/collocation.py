@@ -436,8 +436,10 @@ def assemble(structure: Structure, N: int, k: np.ndarray, *, sparse: bool = Fals
     F = w * g1n.reshape(-1)
     if sparse:
         from scipy.sparse import csc_matrix
-        L0, L1 = (csc_matrix((v, rc), shape=(size, size))
-                  for v, rc in ((v0, (r0, c0)), (v1, (kr, kc))))
+        L0, L1 = (csc_matrix((np.bincount(slot, weights=v, minlength=len(indices)),
+                              indices.copy(), indptr.copy()), shape=(size, size))
+                  for v, (slot, indices, indptr) in ((v0, _csc_slots(structure, N, 0)),
+                                                     (v1, _csc_slots(structure, N, 1))))
         L0.eliminate_zeros()     # structural entries that are zero for these coefficients
         L1.eliminate_zeros()
         return L0, L1, F
@@ -446,6 +448,27 @@ def assemble(structure: Structure, N: int, k: np.ndarray, *, sparse: bool = Fals
     L1 = np.zeros((size, size))
     L1[kr, kc] = v1
     return L0, L1, F
+
+
+@lru_cache(maxsize=64)
+def _csc_slots(structure: Structure, N: int, which: int):
+    """CSC layout of the triplets of ``L0`` (``which = 0``) or ``L1`` (``which = 1``) of
+    :func:`_pattern` (cached, read-only): the slot of every triplet among the distinct
+    (row, column) pairs in column-major order, and the CSC ``indices`` and ``indptr``.
+    The values of a matrix are then ``bincount(slot, weights=values)``: duplicates summed
+    in triplet order, as ``np.add.at`` sums them in the dense assembly."""
+    dr, dc, _, kr, kc, _, _, cr, cc, _, _ = _pattern(structure, N)
+    size = structure.n_states * mesh_of(structure, N).size
+    rows, cols = ((np.concatenate([dr, kr, cr]), np.concatenate([dc, kc, cc])) if which == 0
+                  else (kr, kc))
+    key = cols.astype(np.int64) * size + rows
+    distinct, slot = np.unique(key, return_inverse=True)
+    indices = (distinct % size).astype(np.int32)
+    indptr = np.searchsorted(distinct // size, np.arange(size + 1)).astype(np.int32)
+    out = (slot.ravel(), indices, indptr)
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 def alpha_rows(structure: Structure, N: int, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

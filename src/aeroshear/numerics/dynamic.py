@@ -18,6 +18,7 @@ and its special cases are eigenproblems solved here:
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -110,13 +111,13 @@ class DynamicOperator:
             dT = (dTr + 1j * dTi).reshape(*self.Mi.shape[:2], -1)
             return T[:, :, 0], dT[:, :, 0]
         sec = self.sections
-        _, Tr, Ti, dTr, dTi = sec.function(sec.k, sec.dk, kn * sec.chord_ratio)
+        _, Tr, Ti, dTr, dTi = sec.function(*sec.args, kn * sec.chord_ratio)
         nch, nout, NL = self.Mi.shape
         T = np.zeros((nch * nout, NL), complex)
         dT = np.zeros((nch * nout, NL), complex)
         n = len(sec.inverse)
-        T[:, :n] = (np.array(Tr) + 1j * np.array(Ti))[:, sec.inverse]
-        dT[:, :n] = (np.array(dTr) + 1j * np.array(dTi))[:, sec.inverse] * sec.node_ratio
+        T[:, :n] = (Tr.full() + 1j * Ti.full())[:, sec.inverse]
+        dT[:, :n] = (dTr.full() + 1j * dTi.full())[:, sec.inverse] * sec.node_ratio
         return T.reshape(nch, nout, NL), dT.reshape(nch, nout, NL)
 
     def flutter_newton(self, kn: float, lam: float, f: np.ndarray, c: np.ndarray, *,
@@ -160,7 +161,7 @@ class DynamicOperator:
         c = np.asarray(c, complex)
         m = len(c)
         B = self._B
-        Gb = self._G_blocks
+        G3 = self._G3
         border = c.copy()
         M = np.zeros((m + 1, m + 1), complex)
         M[m, :m] = c.conj()
@@ -171,13 +172,16 @@ class DynamicOperator:
         for it in range(1, max_iter + 1):
             T, dT = self.T_dT(kn)
             Qn = eq.Qn_harmonic(lam, kn, mu, bl)
-            TG = self.kron_T_G(T)
-            A = lam * B + Qn * TG
-            A[np.diag_indices(m)] += 1.0
-            M[:m, :m], M[:m, m] = A, border
-            if not np.all(np.isfinite(M)):
+            # B and G are finite (dynamic_operator checks them): A is finite iff these are
+            if not (np.isfinite(Qn) and np.isfinite(T).all() and np.isfinite(dT).all()):
                 why = f"non-finite operator at iteration {it}"
                 break
+            TG = self.kron_T_G(T)
+            A = M[:m, :m]                     # A = I + λ B + Qn (T ⊗ I) G, in place in M
+            np.multiply(TG, Qn, out=A)
+            A += lam * B
+            A[np.diag_indices(m)] += 1.0
+            M[:m, m] = border
             solver.update(M, reuse=it != 2)       # iteration 2 has a new border
             z = solver.solve(e)
             x, s = z[:m], z[m]
@@ -185,10 +189,9 @@ class DynamicOperator:
                 res = float(np.linalg.norm(A @ x) / np.linalg.norm(x))
                 return kn, lam, x, it - 1, res
             psi = solver.solve(e, adjoint=True)[:m]
-            Gx = [Gblk @ x for Gblk in Gb]
             TGx = TG @ x
-            dTGx = np.concatenate([sum(dT[ch, o] * Gx[o] for o in range(len(Gb)))
-                                   for ch in range(dT.shape[0])])
+            spec = "co,ol->cl" if dT.ndim == 2 else "col,ol->cl"
+            dTGx = np.einsum(spec, dT, G3 @ x).ravel()
             s_lam = -np.vdot(psi, B @ x + (Qn / lam) * TGx)
             s_kn = -np.vdot(psi, Qn * (-2.0 / kn * TGx + dTGx))
             J = np.array([[s_kn.real, s_lam.real], [s_kn.imag, s_lam.imag]])
@@ -253,22 +256,31 @@ class DynamicOperator:
 
     @cached_property
     def _B(self) -> np.ndarray:
-        return self.kron(self.Mi) @ self.G
+        return self.kron_T_G(self.Mi)
 
     @cached_property
+    def _G3(self) -> np.ndarray:
+        """G as (n_out × NL × n_f): the rows of output o at the load nodes."""
+        return self.G.reshape(-1, self.n_load, self.G.shape[1])
+
+    @cached_property
+    def _G_nodes(self) -> np.ndarray:
+        """G as (NL × n_out × n_f), complex: the outputs of each load node together."""
+        return np.ascontiguousarray(self._G3.transpose(1, 0, 2), dtype=complex)
+
+    @property
     def _G_blocks(self) -> list[np.ndarray]:
-        NL = self.n_load
-        return [self.G[o * NL:(o + 1) * NL, :] for o in range(self.G.shape[0] // NL)]
+        return list(self._G3)
 
     def kron_T_G(self, T: np.ndarray) -> np.ndarray:
-        """``(T ⊗ I) G`` (node-wise T: ``Σ diag(T_co) G_o``) from the row blocks of G (no
-        Kronecker product formed)."""
-        zero = np.zeros_like(self._G_blocks[0], dtype=complex)
-        if T.ndim == 2:
-            return np.vstack([sum((T[c, o] * Gb for o, Gb in enumerate(self._G_blocks)
-                                   if T[c, o] != 0), zero) for c in range(T.shape[0])])
-        return np.vstack([sum((T[c, o][:, None] * Gb for o, Gb in enumerate(self._G_blocks)
-                               if np.any(T[c, o] != 0)), zero) for c in range(T.shape[0])])
+        """``(T ⊗ I) G`` (node-wise T: ``Σ_o diag(T_co) G_o``) from the row blocks of G (no
+        Kronecker product formed); T real or complex, one block or node by node."""
+        if T.ndim == 2 or not np.iscomplexobj(T):
+            spec = "co,olf->clf" if T.ndim == 2 else "col,olf->clf"
+            out = np.einsum(spec, T, self._G3)
+        else:   # node by node: one (n_ch × n_out) @ (n_out × n_f) product per load node
+            out = np.matmul(T.transpose(2, 0, 1), self._G_nodes).transpose(1, 0, 2)
+        return out.reshape(-1, out.shape[2])
 
     def pk_eig(self, Qn: float, kn: float) -> tuple[np.ndarray, np.ndarray]:
         """All finite p̂ (Im ≥ 0 branch) and eigenvectors of the p-k problem at (Qn, kn).
@@ -329,32 +341,44 @@ class _BorderedSolver:
 
     def update(self, M: np.ndarray, reuse: bool = True) -> None:
         self.M = M
+        self.tol = {}
         if self.lu is None or not reuse:
             self._factor()
         else:
             self.exact = False
 
     def _factor(self) -> None:
-        from scipy.linalg import lu_factor
+        from scipy.linalg import lapack
 
-        self.lu = lu_factor(self.M, check_finite=False)
+        getrf, self._getrs = lapack.get_lapack_funcs(("getrf", "getrs"), (self.M,))
+        lu, piv, info = getrf(self.M)
+        if info < 0:
+            raise ValueError(f"LAPACK getrf: illegal argument {-info}")
+        self.lu = (lu, piv)      # info > 0 (an exactly singular U) gives non-finite solves
         self.exact = True
 
-    def solve(self, b: np.ndarray, adjoint: bool = False) -> np.ndarray:
-        from scipy.linalg import lu_solve
+    def _lu_solve(self, b: np.ndarray, trans: int) -> np.ndarray:
+        x, info = self._getrs(*self.lu, b, trans=trans)
+        if info != 0:
+            raise ValueError(f"LAPACK getrs: illegal argument {-info}")
+        return x
 
+    def solve(self, b: np.ndarray, adjoint: bool = False) -> np.ndarray:
         trans = 2 if adjoint else 0
         if not self.exact:
             op = self.M.conj().T if adjoint else self.M
-            tol = 8.0 * np.finfo(float).eps * np.max(np.sum(np.abs(op), axis=1))
-            z = lu_solve(self.lu, b, trans=trans, check_finite=False)
+            if adjoint not in self.tol:    # 8 ε ‖op‖∞ (‖Mᴴ‖∞ is the largest column sum of M)
+                self.tol[adjoint] = 8.0 * np.finfo(float).eps * np.max(
+                    np.sum(np.abs(self.M), axis=0 if adjoint else 1))
+            tol = self.tol[adjoint]
+            z = self._lu_solve(b, trans)
             for _ in range(4):
                 r = b - op @ z
                 if np.max(np.abs(r)) <= tol * np.max(np.abs(z)):
                     return z
-                z = z + lu_solve(self.lu, r, trans=trans, check_finite=False)
+                z = z + self._lu_solve(r, trans)
             self._factor()
-        return lu_solve(self.lu, b, trans=trans, check_finite=False)
+        return self._lu_solve(b, trans)
 
 
 @dataclass(frozen=True)
@@ -373,6 +397,9 @@ class Sections:
         c/c_r at every distributed load node.
     function : casadi.Function
         :func:`~aeroshear.numerics.collocation.section_blocks` for n sections.
+    args : tuple of casadi.DM
+        ``k`` and ``dk`` as CasADi matrices (converted once: ``function`` is called at
+        every Newton iteration).
     """
 
     k: np.ndarray
@@ -381,6 +408,7 @@ class Sections:
     inverse: np.ndarray
     node_ratio: np.ndarray
     function: object
+    args: tuple = ()
 
 
 def sections_of(dyn, N: int, kvec: np.ndarray, dkvec: np.ndarray) -> Sections:
@@ -395,12 +423,26 @@ def sections_of(dyn, N: int, kvec: np.ndarray, dkvec: np.ndarray) -> Sections:
     npts = len(kvec) // nc
     K = kvec.reshape(npts, nc)[nodes]
     DK = dkvec[:nd * npts].reshape(npts, nd)[nodes]
-    _, first, inverse = np.unique(np.hstack([K, DK]), axis=0, return_index=True,
-                                  return_inverse=True)
-    inverse = inverse.ravel()
+    first, inverse = _distinct_rows(np.hstack([K, DK]))
     icr = COEFFICIENTS.index("chord_ratio")
-    return Sections(K[first].T.copy(), DK[first].T.copy(), K[first, icr].copy(), inverse,
-                    K[:, icr].copy(), section_blocks(dyn, len(first)))
+    import casadi as ca
+
+    k, dk = K[first].T.copy(), DK[first].T.copy()
+    return Sections(k, dk, K[first, icr].copy(), inverse, K[:, icr].copy(),
+                    section_blocks(dyn, len(first)), (ca.DM(k), ca.DM(dk)))
+
+
+def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the first occurrence of each distinct row (bit for bit equal), in order of
+    appearance, and the distinct row of every row."""
+    seen: dict[bytes, int] = {}
+    first, inverse = [], np.empty(len(rows), dtype=np.intp)
+    for i, r in enumerate(np.ascontiguousarray(rows)):
+        j = seen.setdefault(r.tobytes(), len(first))
+        if j == len(first):
+            first.append(i)
+        inverse[i] = j
+    return np.array(first, dtype=np.intp), inverse
 
 
 def _inertia_blocks(dyn, kvec: np.ndarray, dkvec: np.ndarray, sections: Sections) -> np.ndarray:
@@ -409,7 +451,7 @@ def _inertia_blocks(dyn, kvec: np.ndarray, dkvec: np.ndarray, sections: Sections
     from .collocation import COEFFICIENTS, store_blocks
 
     nch, nout = len(dyn.channels), dyn.n_outputs
-    Ms = np.array(sections.function(sections.k, sections.dk, 0.0 * sections.chord_ratio)[0])
+    Ms = sections.function(*sections.args, 0.0 * sections.chord_ratio)[0].full()
     cols = [Ms[:, sections.inverse]]
     n_st = len(dyn.structure.layout.stores)
     if n_st:
@@ -451,8 +493,46 @@ def _flexibility(g, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return G, Z
 
 
-def dynamic_operator(problem, N: int | None = None) -> DynamicOperator:
-    """Evaluate the dynamic operator of ``problem`` on a mesh of degree N."""
+_FLEXIBILITY: "OrderedDict[tuple, tuple[np.ndarray, np.ndarray]]" = OrderedDict()
+_FLEXIBILITY_SIZE = 16
+
+
+def _structural_flexibility(g, kvec: np.ndarray, reuse: bool = True
+                            ) -> tuple[np.ndarray, np.ndarray]:
+    """``(G, Z)`` of the structure with coefficients ``kvec`` on the mesh of ``g``
+    (read-only arrays).
+
+    The flexibility depends on the static coefficients only, not on the flight condition
+    (density, speed, Mach) nor on the inertia, so a change of flight condition (a V-h or
+    Mach sweep, a continuation in density) reuses it: the last ``_FLEXIBILITY_SIZE``
+    results are kept, keyed on the exact bytes of ``kvec`` (a changed structure is a new
+    key).  A uniform wing evaluates the graph ``flex_fn``, a multi-domain wing the sparse
+    LU of :func:`_flexibility`.
+    """
+    key = (g.dynamics, g.N, kvec.tobytes())
+    hit = _FLEXIBILITY.get(key) if reuse else None
+    if hit is not None:
+        _FLEXIBILITY.move_to_end(key)
+        return hit
+    if g.dynamics.structure.layout.uniform:
+        G, Z = (np.array(v) for v in g.flex_fn(kvec))
+    else:
+        G, Z = _flexibility(g, kvec)
+    for a in (G, Z):
+        a.setflags(write=False)
+    _FLEXIBILITY[key] = (G, Z)
+    while len(_FLEXIBILITY) > _FLEXIBILITY_SIZE:
+        _FLEXIBILITY.popitem(last=False)
+    return G, Z
+
+
+def dynamic_operator(problem, N: int | None = None, *,
+                     reuse_flexibility: bool = True) -> DynamicOperator:
+    """Evaluate the dynamic operator of ``problem`` on a mesh of degree N.
+
+    ``reuse_flexibility=False`` recomputes the flexibility even when the structure is one
+    of the last ones evaluated (:func:`_structural_flexibility`; the results are the same).
+    """
     dyn = eq.dynamics_of(problem)
     N = N or problem.analysis.nodes
     g = dynamic_collocation(dyn, N)
@@ -469,10 +549,7 @@ def dynamic_operator(problem, N: int | None = None) -> DynamicOperator:
     require_finite("dynamic operator: the coefficients of the equations", diag,
                    coefficients=dict(zip(eq.COEFFICIENTS, kvec[:nc].tolist())),
                    dynamic_coefficients=dk, all_coefficients=kvec, all_dynamic=dkvec)
-    if st.layout.uniform:
-        G, Z = (np.array(v) for v in g.flex_fn(kvec))
-    else:
-        G, Z = _flexibility(g, kvec)
+    G, Z = _structural_flexibility(g, kvec, reuse_flexibility)
     if st.layout.uniform:
         KM = np.array(g.nodewise_fn(kvec, dkvec, 0.0)[0])
         Mi = KM[::g.n_load, ::g.n_load]

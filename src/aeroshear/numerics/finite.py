@@ -29,12 +29,24 @@ def require_finite(what: str, diagnostics: dict | None = None, **arrays) -> None
     bad = {}
     for name, a in arrays.items():
         if isinstance(a, dict):
-            keys = [k for k, v in a.items() if not np.all(np.isfinite(np.asarray(v, complex)))]
+            try:     # one array of the values (all scalars): the common, finite case at once
+                if np.isfinite(np.asarray(list(a.values()), dtype=complex)).all():
+                    continue
+            except (TypeError, ValueError):
+                pass
+            keys = [k for k, v in a.items() if not _finite(v)]
             if keys:
                 bad[name] = ", ".join(keys)
-        elif not np.all(np.isfinite(np.asarray(a, dtype=complex))):
+        elif not _finite(a):
             bad[name] = "non-finite entries"
     if bad:
         raise NumericalError(f"{what}: not finite (overflow or an undefined value; the input "
                              "is outside the range in which the equations can be evaluated)",
                              {**bad, **(diagnostics or {})})
+
+
+def _finite(a) -> bool:
+    a = np.asarray(a)
+    if a.dtype.kind not in "biufc":
+        a = a.astype(complex)
+    return bool(np.isfinite(a).all())
