@@ -319,7 +319,7 @@ def main(argv=None) -> int:
           f"V_F = {cold.speed:.4f} m/s, ω_F = {cold.omega:.4f} rad/s, error estimate "
           f"{cold.error_estimate:.1e}, N = {cold.nodes} |",
           f"| `flutter(problem)` again, graphs cached | {t_cold2 * 1e3:.0f} | — | one call |",
-          f"| (a) `dynamic_operator(problem)` | {t_op * 1e3:.2f} | {t_op_min * 1e3:.2f} | |",
+          f"| (a) `dynamic_operator(problem, reuse_flexibility=False)` | {t_op * 1e3:.2f} | {t_op_min * 1e3:.2f} | |",
           f"| (a) `newton_flutter(op, kn0, λ0, f0)` | {t_nw * 1e3:.2f} | {t_nw_min * 1e3:.2f} | "
           f"{iters} Newton it. |",
           f"| **(a) warm flutter point, together** | **{t_wa * 1e3:.2f}** | {t_wa_min * 1e3:.2f} | |",
