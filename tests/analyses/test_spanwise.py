@@ -120,3 +120,22 @@ def test_multi_domain_flutter_newton_reports_non_convergence():
     with pytest.raises(NumericalError) as exc:
         op.flutter_newton(r.k_normal * 1.02, r.lam * 0.98, f0, c, max_iter=1)
     assert "no convergence in 1 iterations" in str(exc.value.diagnostics["reason"])
+
+
+def test_tip_store_mode_estimates_are_floored_at_roundoff_and_bound_the_exact_error():
+    """The tip-store wing's two meshes agree to the last bit for its first two modes; the
+    estimate is then the roundoff floor, never 0.  It bounds the difference from the exact
+    transfer matrix with the allowance of 1e-13 used throughout this file: below that the
+    comparison cannot tell the collocation's rounding from the oracle's (matrix
+    exponentials and a bracketed root; the five-bay wing above differs from it by up to
+    8.7e-14)."""
+    from aeroshear.numerics.refinement import ROUNDOFF_RTOL
+    from aeroshear.oracles import spanwise as exact_spanwise
+
+    pb = api.load_problem(ROOT / "problems" / "goland_tip_store.toml")
+    res = api.natural_modes(pb, 4)
+    lam = exact_spanwise.mode_lambdas(pb, 4)
+    omega_x = np.sqrt(lam) / exact_spanwise.reference_time(pb)
+    err = np.abs(res.omega - omega_x) / omega_x
+    assert np.all(res.error_estimate >= ROUNDOFF_RTOL)
+    assert np.all(err <= np.maximum(res.error_estimate, 1e-13))

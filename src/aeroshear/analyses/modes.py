@@ -2,7 +2,8 @@
 
 The collocated generalized eigenproblem ``(Mi ⊗ I) G f = -(1/λ) f`` of
 :class:`~aeroshear.numerics.dynamic.DynamicOperator` gives all modes at once;
-each frequency carries a two-mesh error estimate (degree N and N + 8).
+each frequency carries a two-mesh error estimate (degree N and N + 8), floored at the
+roundoff of the eigenproblem (:data:`~aeroshear.numerics.refinement.ROUNDOFF_RTOL`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 from ..errors import NumericalError
 from ..model import Problem
 from ..numerics.dynamic import DynamicOperator, dynamic_operator
+from ..numerics.refinement import ROUNDOFF_RTOL
 
 __all__ = ["ModesResult", "mode_labels", "mode_shapes", "natural_modes"]
 
@@ -30,7 +32,8 @@ class ModesResult:
     omega : ndarray
         Circular frequencies [rad/s], from the finer of the two meshes (degree N + 8).
     error_estimate : ndarray
-        |ω_N - ω_{N+8}| / ω [-] per mode.
+        max(|ω_N - ω_{N+8}| / ω, ROUNDOFF_RTOL) [-] per mode: the two-mesh difference,
+        never below the roundoff floor (64 ulp).
     labels : tuple of str
         "1st bending", "1st torsion", … (by the share of kinetic energy in plunge).
     eta : ndarray
@@ -122,7 +125,9 @@ def natural_modes(problem: Problem, count: int | None = None, eta_out=None) -> M
         raise NumericalError("fewer natural modes resolved than asked for",
                              {"asked": count, "found": min(len(lam), len(lam2)), "nodes": N})
     om, om2 = op.omega(lam[:count]), op2.omega(lam2[:count])
-    err = np.abs(om - om2) / om2
+    # floored at the roundoff of the collocated eigenproblem: two meshes that agree to the
+    # last bit still carry rounding (measured against the exact transfer matrix: ≤ 16 ulp)
+    err = np.maximum(np.abs(om - om2) / om2, ROUNDOFF_RTOL)
     c, l = problem.wing.chord, problem.wing.semi_span
     h, th = mode_shapes(op, F[:, :count], eta_out, c, l)
     scale = np.maximum(np.max(np.abs(h), axis=1), np.max(np.abs(th), axis=1))
