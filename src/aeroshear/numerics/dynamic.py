@@ -268,10 +268,6 @@ class DynamicOperator:
         """G as (NL × n_out × n_f), complex: the outputs of each load node together."""
         return np.ascontiguousarray(self._G3.transpose(1, 0, 2), dtype=complex)
 
-    @property
-    def _G_blocks(self) -> list[np.ndarray]:
-        return list(self._G3)
-
     def kron_T_G(self, T: np.ndarray) -> np.ndarray:
         """``(T ⊗ I) G`` (node-wise T: ``Σ_o diag(T_co) G_o``) from the row blocks of G (no
         Kronecker product formed); T real or complex, one block or node by node."""
@@ -397,9 +393,6 @@ class Sections:
         c/c_r at every distributed load node.
     function : casadi.Function
         :func:`~aeroshear.numerics.collocation.section_blocks` for n sections.
-    args : tuple of casadi.DM
-        ``k`` and ``dk`` as CasADi matrices (converted once: ``function`` is called at
-        every Newton iteration).
     """
 
     k: np.ndarray
@@ -408,7 +401,14 @@ class Sections:
     inverse: np.ndarray
     node_ratio: np.ndarray
     function: object
-    args: tuple = ()
+
+    @cached_property
+    def args(self) -> tuple:
+        """``k`` and ``dk`` as CasADi matrices, converted once (``function`` is called at
+        every Newton iteration)."""
+        import casadi as ca
+
+        return ca.DM(self.k), ca.DM(self.dk)
 
 
 def sections_of(dyn, N: int, kvec: np.ndarray, dkvec: np.ndarray) -> Sections:
@@ -425,11 +425,8 @@ def sections_of(dyn, N: int, kvec: np.ndarray, dkvec: np.ndarray) -> Sections:
     DK = dkvec[:nd * npts].reshape(npts, nd)[nodes]
     first, inverse = _distinct_rows(np.hstack([K, DK]))
     icr = COEFFICIENTS.index("chord_ratio")
-    import casadi as ca
-
-    k, dk = K[first].T.copy(), DK[first].T.copy()
-    return Sections(k, dk, K[first, icr].copy(), inverse, K[:, icr].copy(),
-                    section_blocks(dyn, len(first)), (ca.DM(k), ca.DM(dk)))
+    return Sections(K[first].T.copy(), DK[first].T.copy(), K[first, icr].copy(), inverse,
+                    K[:, icr].copy(), section_blocks(dyn, len(first)))
 
 
 def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

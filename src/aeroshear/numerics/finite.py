@@ -29,11 +29,6 @@ def require_finite(what: str, diagnostics: dict | None = None, **arrays) -> None
     bad = {}
     for name, a in arrays.items():
         if isinstance(a, dict):
-            try:     # one array of the values (all scalars): the common, finite case at once
-                if np.isfinite(np.asarray(list(a.values()), dtype=complex)).all():
-                    continue
-            except (TypeError, ValueError):
-                pass
             keys = [k for k, v in a.items() if not _finite(v)]
             if keys:
                 bad[name] = ", ".join(keys)
